@@ -103,11 +103,22 @@ pub struct ConvexHull {
     /// Working state for construction/insertion (empty between calls except `f_alive`).
     f_alive: Vec<bool>,
     f_outside: Vec<Vec<usize>>,
+    /// Visit marks of the current step (`2 stamp`: seen, `2 stamp + 1`: visible).
     f_mark: Vec<u32>,
-    f_visible: Vec<bool>,
     /// `f_new[v * d + s]`: the new facet built on ridge `s` of visible facet `v`.
     f_new: Vec<usize>,
+    /// `f_dist[f]`: distance of the current apex above facet `f` (valid for facets marked in
+    /// the current step).
+    f_dist: Vec<f64>,
+    /// Dead facet slots, reused by new facets (no dead slot is referenced by a live facet).
+    free: Vec<usize>,
+    /// Cleared outside lists kept for new facet slots (their capacity is reused).
+    spare_outside: Vec<Vec<usize>>,
+    /// Scratch for compaction (old facet index to new).
+    f_map: Vec<usize>,
     stamp: u32,
+    /// Facets created so far (the initial simplex's included), a measure of the work done.
+    created: usize,
     /// A point strictly inside (centroid of the initial simplex).
     interior: Vec<f64>,
     /// Hull vertices (indices into the input points), sorted.
@@ -164,6 +175,13 @@ impl ConvexHull {
     /// Input point `i`.
     pub fn point(&self, i: usize) -> &[f64] {
         &self.points[i * self.dim..(i + 1) * self.dim]
+    }
+
+    /// Facets created since construction began, the initial simplex's and those later
+    /// replaced included: the work done, which for d >= 4 is typically a few times
+    /// [`ConvexHull::num_facets`].
+    pub fn facets_created(&self) -> usize {
+        self.created
     }
 
     /// Number of (simplicial) facets.

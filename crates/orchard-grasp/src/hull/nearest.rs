@@ -123,7 +123,7 @@ impl ConvexHull {
                       normal: Vec<f64>,
                       separating: bool,
                       apexes: usize| {
-            hull.compact();
+            hull.compact_with(true);
             NearestFacet {
                 offset,
                 normal,
@@ -169,7 +169,8 @@ impl ConvexHull {
                     heap.push(Near(b, f0));
                     break;
                 }
-                if !self.f_alive[f0] {
+                if !self.f_alive[f0] || self.f_offset[f0] != b {
+                    // Dead, or a reused slot (its own entry was pushed when it was made).
                     continue;
                 }
                 self.f_outside[f0].retain(|&i| !done[i]);
@@ -203,9 +204,7 @@ impl ConvexHull {
                 self.cone_apex_d::<D>(f0, apex, &mut visible, &mut new_facets)?;
                 orphans.clear();
                 for &v in &visible {
-                    self.f_alive[v] = false;
-                    let pts = std::mem::take(&mut self.f_outside[v]);
-                    orphans.extend(pts.into_iter().filter(|&i| !done[i]));
+                    self.kill_facet(v, &mut orphans, |i| done[i]);
                 }
                 for &i in &orphans {
                     for &(nf, _, _) in &new_facets {

@@ -3,6 +3,31 @@
 use super::linalg::{dot, hyperplane_normal, MAX_DIM};
 use super::{ConvexHull, HullError, HullOptions};
 
+/// Construction buffers kept between builds on one thread (see [`ConvexHull::compact_with`]).
+struct Spare {
+    verts: Vec<usize>,
+    neigh: Vec<usize>,
+    normal: Vec<f64>,
+    offset: Vec<f64>,
+    alive: Vec<bool>,
+    outside: Vec<Vec<usize>>,
+    mark: Vec<u32>,
+    new: Vec<usize>,
+    dist: Vec<f64>,
+    free: Vec<usize>,
+    map: Vec<usize>,
+}
+
+thread_local! {
+    static SPARE: std::cell::RefCell<Option<Spare>> = const { std::cell::RefCell::new(None) };
+}
+
+fn topology(message: &str) -> HullError {
+    HullError::Topology {
+        message: message.into(),
+    }
+}
+
 /// Checks the points and appends them, flat, to `out`. Returns the dimension.
 fn gather<P: AsRef<[f64]>>(
     points: &[P],
@@ -64,7 +89,7 @@ pub(super) fn build<P: AsRef<[f64]>>(
     let facets: Vec<usize> = (0..=hull.dim).collect();
     hull.assign_outside(&candidates, &facets);
     hull.process(facets)?;
-    hull.compact();
+    hull.compact_with(true);
     Ok(hull)
 }
 
@@ -97,14 +122,19 @@ pub(super) fn simplex_hull<P: AsRef<[f64]>>(
         f_alive: Vec::new(),
         f_outside: Vec::new(),
         f_mark: Vec::new(),
-        f_visible: Vec::new(),
         f_new: Vec::new(),
+        f_dist: Vec::new(),
+        free: Vec::new(),
+        spare_outside: Vec::new(),
+        f_map: Vec::new(),
         stamp: 0,
+        created: 0,
         interior,
         vertices: Vec::new(),
         tolerance: tol,
         relative_tolerance: rel,
     };
+    hull.adopt_spare();
     // Facet j omits simplex[j]; its neighbour opposite vertex v is the facet omitting v.
     let mut verts = [0usize; MAX_DIM];
     for j in 0..=d {
@@ -138,6 +168,9 @@ pub(super) fn insert<P: AsRef<[f64]>>(
     let first = hull.num_points();
     let mut flat = Vec::new();
     gather(points, Some(d), first, &mut flat)?;
+    if hull.f_alive.len() != hull.f_offset.len() {
+        hull.ensure_work();
+    }
     hull.points.extend_from_slice(&flat);
     let tol = tolerance_of(d, &hull.points, hull.relative_tolerance);
     hull.tolerance = hull.tolerance.max(tol);
@@ -162,10 +195,12 @@ pub(crate) fn insert_beyond<P: AsRef<[f64]>>(
     let first = hull.num_points();
     let mut flat = Vec::new();
     gather(points, Some(d), first, &mut flat)?;
+    if hull.f_alive.len() != hull.f_offset.len() {
+        hull.ensure_work();
+    }
     hull.points.extend_from_slice(&flat);
-    let tol = tolerance_of(d, &hull.points, hull.relative_tolerance);
-    hull.tolerance = hull.tolerance.max(tol);
-    let tol = hull.tolerance;
+    let tol = hull.tolerance.max(tolerance_of(d, &hull.points, hull.relative_tolerance));
+    hull.tolerance = tol;
     let mut stack = Vec::new();
     for (k, &f) in beyond.iter().enumerate() {
         let i = first + k;
@@ -308,32 +343,21 @@ impl ConvexHull {
         ) - self.f_offset[f]
     }
 
-    /// Slot of vertex `v` in facet `f`.
-    #[inline]
-    fn slot_of<const D: usize>(&self, f: usize, v: usize) -> Result<usize, HullError> {
-        let d = D;
-        self.f_verts[f * d..(f + 1) * d]
-            .iter()
-            .position(|&x| x == v)
-            .ok_or_else(|| HullError::Topology {
-                message: "facet adjacency lost a vertex".into(),
-            })
-    }
-
-    /// Appends a facet through `verts`, oriented away from the interior point. Neighbours are
-    /// left for the caller to fill. `hint = (v, g, d_v, d_g)`: the facet replaces visible `v`
-    /// next to hidden `g` (apex distances `d_v > 0`, `d_g`), so its normal is
-    /// `d_v n_g - d_g n_v` normalised, used when `n_v` and `n_g` are not nearly parallel
-    /// (else, and without a hint, a Householder QR of the vertices).
+    /// Stores a facet through `verts`, oriented away from the interior point, in a free slot
+    /// or a new one; neighbours are left for the caller to fill. `hint = (v, g, d_v, d_g, s)`:
+    /// the facet replaces visible `v` next to hidden `g` (apex distances `d_v > 0`, `d_g`; the
+    /// apex is `verts[s]`), so its normal is `d_v n_g - d_g n_v` normalised, used when `n_v`
+    /// and `n_g` are not nearly parallel (else, and without a hint, a Householder QR of the
+    /// vertices).
     fn push_facet<const D: usize>(
         &mut self,
         verts: &[usize],
-        hint: Option<(usize, usize, f64, f64)>,
+        hint: Option<(usize, usize, f64, f64, usize)>,
     ) -> usize {
         let d = D;
         let mut normal = [0.0_f64; MAX_DIM];
-        let mut done = false;
-        if let Some((v, g, dv, dg)) = hint {
+        let mut offset = f64::NAN;
+        if let Some((v, g, dv, dg, s)) = hint {
             let (nv, ng) = (
                 &self.f_normal[v * d..(v + 1) * d],
                 &self.f_normal[g * d..(g + 1) * d],
@@ -344,26 +368,41 @@ impl ConvexHull {
             let len = dot(&normal[..d], &normal[..d]).sqrt();
             if len > 1e-4 * (dv + dg.abs()) {
                 normal[..d].iter_mut().for_each(|x| *x /= len);
-                done = true;
+                // Outward by construction (d_v > 0 >= d_g keeps the interior beneath);
+                // the hyperplane is anchored at the apex.
+                let apex = verts[s];
+                offset = dot(&normal[..d], &self.points[apex * d..(apex + 1) * d]);
             }
         }
-        if !done {
+        if offset.is_nan() {
             let mut buf = [0.0_f64; MAX_DIM * MAX_DIM];
             for (r, &v) in verts.iter().enumerate() {
                 buf[r * d..(r + 1) * d].copy_from_slice(&self.points[v * d..(v + 1) * d]);
             }
             hyperplane_normal(d, &buf, &mut normal);
-        }
-        let mut offset = 0.0;
-        for &v in verts {
-            offset += dot(&normal[..d], &self.points[v * d..(v + 1) * d]);
-        }
-        offset /= d as f64;
-        if dot(&normal[..d], &self.interior) > offset {
-            for x in normal[..d].iter_mut() {
-                *x = -*x;
+            offset = 0.0;
+            for &v in verts {
+                offset += dot(&normal[..d], &self.points[v * d..(v + 1) * d]);
             }
-            offset = -offset;
+            offset /= d as f64;
+            if dot(&normal[..d], &self.interior) > offset {
+                for x in normal[..d].iter_mut() {
+                    *x = -*x;
+                }
+                offset = -offset;
+            }
+        }
+        self.created += 1;
+        if let Some(id) = self.free.pop() {
+            self.f_verts[id * d..(id + 1) * d].copy_from_slice(verts);
+            self.f_neigh[id * d..(id + 1) * d].fill(usize::MAX);
+            self.f_normal[id * d..(id + 1) * d].copy_from_slice(&normal[..d]);
+            self.f_offset[id] = offset;
+            self.f_alive[id] = true;
+            self.f_outside[id].clear();
+            self.f_mark[id] = 0;
+            self.f_new[id * d..(id + 1) * d].fill(usize::MAX);
+            return id;
         }
         let id = self.f_offset.len();
         self.f_verts.extend_from_slice(verts);
@@ -371,11 +410,25 @@ impl ConvexHull {
         self.f_normal.extend_from_slice(&normal[..d]);
         self.f_offset.push(offset);
         self.f_alive.push(true);
-        self.f_outside.push(Vec::new());
+        let list = self.spare_outside.pop().unwrap_or_default();
+        self.f_outside.push(list);
         self.f_mark.push(0);
-        self.f_visible.push(false);
         self.f_new.extend(std::iter::repeat_n(usize::MAX, d));
+        self.f_dist.push(0.0);
         id
+    }
+
+    /// Kills facet `f` (its slot becomes reusable) and moves its outside points, other than
+    /// those `skip` rejects, to `orphans`.
+    pub(super) fn kill_facet(
+        &mut self,
+        f: usize,
+        orphans: &mut Vec<usize>,
+        skip: impl Fn(usize) -> bool,
+    ) {
+        self.f_alive[f] = false;
+        orphans.extend(self.f_outside[f].drain(..).filter(|&i| !skip(i)));
+        self.free.push(f);
     }
 
     /// Gives each candidate point to the first facet (of `facets`) it is strictly above.
@@ -417,9 +470,7 @@ impl ConvexHull {
             // Hand the visible facets' outside points to the new facets.
             orphans.clear();
             for &v in &visible {
-                self.f_alive[v] = false;
-                let pts = std::mem::take(&mut self.f_outside[v]);
-                orphans.extend(pts.into_iter().filter(|&i| i != apex));
+                self.kill_facet(v, &mut orphans, |i| i == apex);
             }
             for &i in &orphans {
                 for &(nf, _, _) in &new_facets {
@@ -450,33 +501,36 @@ impl ConvexHull {
         visible: &mut Vec<usize>,
         new_facets: &mut Vec<(usize, usize, usize)>,
     ) -> Result<(), HullError> {
-        let d = D;
         let tol = self.tolerance;
-        // Visible facets: connected search from f0.
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
+        // `f_mark[f] = 2 stamp + 1`: visible in this step; `2 stamp`: seen, hidden.
+        if self.stamp >= (u32::MAX >> 1) - 1 {
             self.f_mark.iter_mut().for_each(|m| *m = 0);
-            self.stamp = 1;
+            self.stamp = 0;
         }
+        self.stamp += 1;
         let stamp = self.stamp;
+        let (seen, vis) = (stamp << 1, (stamp << 1) | 1);
+        // Visible facets: connected search from f0.
         visible.clear();
         visible.push(f0);
-        self.f_mark[f0] = stamp;
-        self.f_visible[f0] = true;
+        self.f_mark[f0] = vis;
+        self.f_dist[f0] = self.dist_d::<D>(f0, apex);
         let mut k = 0;
         while k < visible.len() {
             let v = visible[k];
             k += 1;
-            for s in 0..d {
-                let g = self.f_neigh[v * d + s];
-                if self.f_mark[g] == stamp {
+            let nb = *self.neigh_d::<D>(v);
+            for g in nb {
+                if self.f_mark[g] >> 1 == stamp {
                     continue;
                 }
-                self.f_mark[g] = stamp;
-                let vis = self.dist_d::<D>(g, apex) > tol;
-                self.f_visible[g] = vis;
-                if vis {
+                let h = self.dist_d::<D>(g, apex);
+                self.f_dist[g] = h;
+                if h > tol {
+                    self.f_mark[g] = vis;
                     visible.push(g);
+                } else {
+                    self.f_mark[g] = seen;
                 }
             }
         }
@@ -484,76 +538,90 @@ impl ConvexHull {
         // v and hidden g has its normal in span(n_v, n_g) (both are orthogonal to the ridge)
         // and orthogonal to apex - ridge: n = d_v n_g - d_g n_v, O(d) instead of a QR.
         new_facets.clear();
-        let mut verts = [0usize; MAX_DIM];
         for &v in visible.iter() {
-            let dv = self.dist_d::<D>(v, apex);
-            for s in 0..d {
-                let g = self.f_neigh[v * d + s];
-                if self.f_mark[g] == stamp && self.f_visible[g] {
+            let dv = self.f_dist[v];
+            let nb = *self.neigh_d::<D>(v);
+            for (s, &g) in nb.iter().enumerate() {
+                if self.f_mark[g] == vis {
                     continue;
                 }
-                verts[..d].copy_from_slice(&self.f_verts[v * d..(v + 1) * d]);
+                let mut verts = *self.verts_d::<D>(v);
                 verts[s] = apex;
-                let dg = self.dist_d::<D>(g, apex);
-                let nf = self.push_facet::<D>(&verts[..d], Some((v, g, dv, dg)));
-                self.f_neigh[nf * d + s] = g;
-                self.f_new[v * d + s] = nf;
+                let dg = self.f_dist[g];
+                let nf = self.push_facet::<D>(&verts, Some((v, g, dv, dg, s)));
+                self.f_neigh[nf * D + s] = g;
+                self.f_new[v * D + s] = nf;
                 // Repoint g's link from v to nf.
-                let slot = (0..d)
-                    .find(|&t| self.f_neigh[g * d + t] == v)
-                    .ok_or_else(|| HullError::Topology {
-                        message: "horizon facet does not link back".into(),
-                    })?;
-                self.f_neigh[g * d + slot] = nf;
+                let slot = self
+                    .neigh_d::<D>(g)
+                    .iter()
+                    .position(|&x| x == v)
+                    .ok_or_else(|| topology("horizon facet does not link back"))?;
+                self.f_neigh[g * D + slot] = nf;
                 new_facets.push((nf, v, s));
             }
         }
         // Link new facets to each other: the neighbour of new facet F1 (from visible v,
         // horizon slot s) across slot t is found by rotating around the (d-3)-face
-        // K = v \ {v[s], v[t]} through visible facets until the horizon is met.
+        // K = v \ {v[s], v[t]} through visible facets until the horizon is met. In the
+        // current facet `cur`, `cross` is the slot of the vertex left behind when moving on
+        // and `keep` the slot of the other vertex outside K.
         for &(f1, v, s) in new_facets.iter() {
-            for t in 0..d {
-                if t == s || self.f_neigh[f1 * d + t] != usize::MAX {
+            for t in 0..D {
+                if t == s || self.f_neigh[f1 * D + t] != usize::MAX {
                     continue;
                 }
-                let mut cur = v;
-                let mut cross = self.f_verts[v * d + t];
-                let mut keep = self.f_verts[v * d + s];
+                let (mut cur, mut cross, mut keep) = (v, t, s);
                 let mut steps = 0;
                 loop {
-                    let slot_x = self.slot_of::<D>(cur, cross)?;
-                    let next = self.f_neigh[cur * d + slot_x];
-                    if !(self.f_mark[next] == stamp && self.f_visible[next]) {
-                        let f2 = self.f_new[cur * d + slot_x];
-                        let slot_k = self.slot_of::<D>(cur, keep)?;
-                        if f2 == usize::MAX || self.f_neigh[f2 * d + slot_k] != usize::MAX {
-                            return Err(HullError::Topology {
-                                message: "horizon ridge walk found no free new facet".into(),
-                            });
+                    let next = self.f_neigh[cur * D + cross];
+                    if self.f_mark[next] != vis {
+                        // The new facet on that horizon ridge replaces cur's vertex at
+                        // `cross` by the apex, so cur's `keep` vertex has the same slot.
+                        let f2 = self.f_new[cur * D + cross];
+                        if f2 == usize::MAX || self.f_neigh[f2 * D + keep] != usize::MAX {
+                            return Err(topology("horizon ridge walk found no free new facet"));
                         }
-                        self.f_neigh[f1 * d + t] = f2;
-                        self.f_neigh[f2 * d + slot_k] = f1;
+                        self.f_neigh[f1 * D + t] = f2;
+                        self.f_neigh[f2 * D + keep] = f1;
                         break;
                     }
-                    let back = (0..d)
-                        .find(|&u| self.f_neigh[next * d + u] == cur)
-                        .ok_or_else(|| HullError::Topology {
-                            message: "visible facet does not link back".into(),
-                        })?;
-                    let fresh = self.f_verts[next * d + back];
-                    cur = next;
-                    cross = keep;
-                    keep = fresh;
+                    let back = self
+                        .neigh_d::<D>(next)
+                        .iter()
+                        .position(|&x| x == cur)
+                        .ok_or_else(|| topology("visible facet does not link back"))?;
+                    let kv = self.f_verts[cur * D + keep];
+                    let kslot = self
+                        .verts_d::<D>(next)
+                        .iter()
+                        .position(|&x| x == kv)
+                        .ok_or_else(|| topology("facet adjacency lost a vertex"))?;
+                    (cur, cross, keep) = (next, kslot, back);
                     steps += 1;
                     if steps > visible.len() + 1 {
-                        return Err(HullError::Topology {
-                            message: "horizon ridge walk did not close".into(),
-                        });
+                        return Err(topology("horizon ridge walk did not close"));
                     }
                 }
             }
         }
         Ok(())
+    }
+
+    /// Facet `f`'s vertices as a fixed-size array.
+    #[inline]
+    fn verts_d<const D: usize>(&self, f: usize) -> &[usize; D] {
+        self.f_verts[f * D..(f + 1) * D]
+            .try_into()
+            .expect("D vertex slots per facet")
+    }
+
+    /// Facet `f`'s neighbours as a fixed-size array.
+    #[inline]
+    fn neigh_d<const D: usize>(&self, f: usize) -> &[usize; D] {
+        self.f_neigh[f * D..(f + 1) * D]
+            .try_into()
+            .expect("D neighbour slots per facet")
     }
 
     /// Number of facet slots, dead ones included (valid between `insert_beyond` calls).
@@ -579,11 +647,16 @@ impl ConvexHull {
         self.compact();
     }
 
-    /// Drops dead facets, renumbers neighbours, recomputes the vertex list.
-    pub(super) fn compact(&mut self) {
+    /// Drops dead facets, renumbers neighbours, recomputes the vertex list. With `release`,
+    /// the construction buffers go back to this thread's spare pool (the next build reuses
+    /// them, so it neither grows vectors nor touches fresh pages) and are left empty here;
+    /// [`Self::ensure_work`] recreates them before an insertion.
+    pub(super) fn compact_with(&mut self, release: bool) {
         let d = self.dim;
         let total = self.f_offset.len();
-        let mut map = vec![usize::MAX; total];
+        let mut map = std::mem::take(&mut self.f_map);
+        map.clear();
+        map.resize(total, usize::MAX);
         let mut next = 0;
         for (f, m) in map.iter_mut().enumerate() {
             if self.f_alive[f] {
@@ -604,19 +677,90 @@ impl ConvexHull {
             normal.extend_from_slice(&self.f_normal[f * d..(f + 1) * d]);
             offset.push(self.f_offset[f]);
         }
-        self.f_verts = verts;
-        self.f_neigh = neigh;
-        self.f_normal = normal;
-        self.f_offset = offset;
-        self.f_alive = vec![true; next];
-        self.f_outside = vec![Vec::new(); next];
-        self.f_mark = vec![0; next];
-        self.f_visible = vec![false; next];
-        self.f_new = vec![usize::MAX; next * d];
+        let old = Spare {
+            verts: std::mem::replace(&mut self.f_verts, verts),
+            neigh: std::mem::replace(&mut self.f_neigh, neigh),
+            normal: std::mem::replace(&mut self.f_normal, normal),
+            offset: std::mem::replace(&mut self.f_offset, offset),
+            alive: std::mem::take(&mut self.f_alive),
+            outside: {
+                let mut all = std::mem::take(&mut self.f_outside);
+                all.append(&mut self.spare_outside);
+                all
+            },
+            mark: std::mem::take(&mut self.f_mark),
+            new: std::mem::take(&mut self.f_new),
+            dist: std::mem::take(&mut self.f_dist),
+            free: std::mem::take(&mut self.free),
+            map,
+        };
         let mut used = vec![false; self.num_points()];
         for &v in &self.f_verts {
             used[v] = true;
         }
         self.vertices = (0..used.len()).filter(|&i| used[i]).collect();
+        if release {
+            SPARE.with(|cell| *cell.borrow_mut() = Some(old));
+        } else {
+            self.f_alive = old.alive;
+            self.f_outside = old.outside;
+            self.f_mark = old.mark;
+            self.f_new = old.new;
+            self.f_dist = old.dist;
+            self.free = old.free;
+            self.f_map = old.map;
+            self.ensure_work();
+        }
+    }
+
+    /// Drops dead facets and keeps the construction buffers (for further insertions).
+    pub(super) fn compact(&mut self) {
+        self.compact_with(false);
+    }
+
+    /// Sizes the construction buffers to the current facets (after a released compaction).
+    pub(super) fn ensure_work(&mut self) {
+        let (d, nf) = (self.dim, self.f_offset.len());
+        self.f_alive.clear();
+        self.f_alive.resize(nf, true);
+        self.f_outside.truncate(nf);
+        self.f_outside.iter_mut().for_each(Vec::clear);
+        self.f_outside.resize_with(nf, Vec::new);
+        self.f_mark.clear();
+        self.f_mark.resize(nf, 0);
+        self.f_new.clear();
+        self.f_new.resize(nf * d, usize::MAX);
+        self.f_dist.clear();
+        self.f_dist.resize(nf, 0.0);
+        self.free.clear();
+        self.stamp = 0;
+    }
+
+    /// Takes this thread's spare construction buffers, if any (empty hull only).
+    pub(super) fn adopt_spare(&mut self) {
+        debug_assert!(self.f_offset.is_empty());
+        if let Some(mut sp) = SPARE.with(|cell| cell.borrow_mut().take()) {
+            sp.verts.clear();
+            sp.neigh.clear();
+            sp.normal.clear();
+            sp.offset.clear();
+            sp.alive.clear();
+            sp.outside.iter_mut().for_each(Vec::clear);
+            sp.mark.clear();
+            sp.new.clear();
+            sp.dist.clear();
+            sp.free.clear();
+            self.f_verts = sp.verts;
+            self.f_neigh = sp.neigh;
+            self.f_normal = sp.normal;
+            self.f_offset = sp.offset;
+            self.f_alive = sp.alive;
+            self.spare_outside = sp.outside;
+            self.f_mark = sp.mark;
+            self.f_new = sp.new;
+            self.f_dist = sp.dist;
+            self.free = sp.free;
+            self.f_map = sp.map;
+        }
     }
 }
