@@ -510,13 +510,14 @@ fn refine_nearest_facet(
     let mut beyond: Vec<usize> = Vec::new();
     let mut s = [0.0; 6];
     let mut rounds = 0;
+    hull.begin_updates();
     loop {
         let tol = hull.tolerance();
         order.clear();
         order.extend(
             (0..hull.raw_facet_count())
                 .filter(|&f| hull.is_alive(f))
-                .map(|f| (hull.facet(f).offset, f)),
+                .map(|f| (hull.raw_offset(f), f)),
         );
         // Only the nearest few facets are examined: select them, then sort those.
         let keep = (4 * per_round).max(16);
@@ -529,7 +530,7 @@ fn refine_nearest_facet(
         beyond.clear();
         let mut nearest_confirmed = false;
         for (rank, &(b, f)) in order.iter().enumerate() {
-            let n = hull.facet(f).normal;
+            let n = hull.raw_normal(f);
             let u = [n[0], n[1], n[2], n[3], n[4], n[5]];
             let h = support(&u, &mut s);
             upper = upper.min(h);

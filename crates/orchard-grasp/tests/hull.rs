@@ -253,6 +253,49 @@ fn inserting_points_equals_building_from_the_union() {
     }
 }
 
+/// Construction reuses one thread's buffers from build to build: hulls built after a larger
+/// one, after one of another dimension and after a rejected input must equal hulls built on a
+/// fresh thread (which has no buffers yet).
+#[test]
+fn reused_construction_buffers_leave_no_trace() {
+    let mut rng = ChaCha8Rng::seed_from_u64(41);
+    let big6 = random_points(&mut rng, 90, 6);
+    let small6 = random_points(&mut rng, 25, 6);
+    let pts3 = random_points(&mut rng, 40, 3);
+    let flat: Vec<Pt> = (0..12)
+        .map(|i| vec![i as f64, (i * i) as f64, 0.0])
+        .collect();
+    let fresh = |pts: Vec<Pt>| {
+        std::thread::spawn(move || {
+            let h = ConvexHull::new(&pts).unwrap();
+            (hull_planes(&h), h.vertices().to_vec(), h.volume())
+        })
+        .join()
+        .unwrap()
+    };
+    let (planes6, verts6, vol6) = fresh(small6.clone());
+    let (planes3, verts3, vol3) = fresh(pts3.clone());
+    ConvexHull::new(&big6).unwrap();
+    for round in 0..3 {
+        let h6 = ConvexHull::new(&small6).unwrap();
+        check_invariants(&h6, &small6);
+        assert_same_planes(&planes6, &hull_planes(&h6), "6-D after reuse");
+        assert_eq!(verts6, h6.vertices(), "round {round}");
+        assert!((vol6 - h6.volume()).abs() <= 1e-12 * vol6);
+        let h3 = ConvexHull::new(&pts3).unwrap();
+        check_invariants(&h3, &pts3);
+        assert_same_planes(&planes3, &hull_planes(&h3), "3-D after reuse");
+        assert_eq!(verts3, h3.vertices());
+        assert!((vol3 - h3.volume()).abs() <= 1e-12 * vol3);
+        assert!(matches!(
+            ConvexHull::new(&flat),
+            Err(HullError::Degenerate { rank: 2 })
+        ));
+        let (near, _) = nearest_facet(&small6, &HullOptions::default()).unwrap();
+        assert!((near.offset - h6.min_offset_facet().1).abs() <= 1e-12);
+    }
+}
+
 #[test]
 fn points_on_a_lower_dimensional_subspace_are_degenerate() {
     let mut rng = ChaCha8Rng::seed_from_u64(9);

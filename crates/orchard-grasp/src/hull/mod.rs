@@ -19,7 +19,10 @@
 //!   visible and hidden facets' normals around the horizon ridge), falling back to a Householder
 //!   QR when those are nearly parallel; new facets are linked to each other by walking around
 //!   their shared (d-3)-faces through the visible region (no hashing or sorting of ridges);
-//! - the inner loops are monomorphised on the dimension (2..=8).
+//! - the inner loops are monomorphised on the dimension (2..=8);
+//! - during construction each facet is one record in a working store (`arena`), dead facets'
+//!   slots are reused, and the store's buffers are kept per thread between builds, so a batch
+//!   of hulls allocates only its results.
 //!
 //! Cost: `O(n f d^3)` in the worst case with `f` the number of facets created, typically
 //! `O(n log n)` for d <= 3 and `O(n^{floor(d/2)})` for larger d (the size of the output).
@@ -29,6 +32,7 @@
 //! [`nearest_facet`] finds the least facet offset (the epsilon of a wrench space) while
 //! refining only the facets near the origin.
 
+mod arena;
 mod linalg;
 mod measure;
 mod nearest;
@@ -76,6 +80,9 @@ pub enum HullError {
         expected: usize,
         found: usize,
     },
+    /// More points than the hull can index (`u32` indices).
+    #[error("{count} points: at most {max} are supported", max = u32::MAX - 1)]
+    TooManyPoints { count: usize },
     /// A point has a NaN or infinite coordinate.
     #[error("point {index}: non-finite coordinate")]
     NonFinite { index: usize },
@@ -100,24 +107,9 @@ pub struct ConvexHull {
     f_neigh: Vec<usize>,
     f_normal: Vec<f64>,
     f_offset: Vec<f64>,
-    /// Working state for construction/insertion (empty between calls except `f_alive`).
-    f_alive: Vec<bool>,
-    f_outside: Vec<Vec<usize>>,
-    /// Visit marks of the current step (`2 stamp`: seen, `2 stamp + 1`: visible).
-    f_mark: Vec<u32>,
-    /// `f_new[v * d + s]`: the new facet built on ridge `s` of visible facet `v`.
-    f_new: Vec<usize>,
-    /// `f_dist[f]`: distance of the current apex above facet `f` (valid for facets marked in
-    /// the current step).
-    f_dist: Vec<f64>,
-    /// Dead facet slots, reused by new facets (no dead slot is referenced by a live facet).
-    free: Vec<usize>,
-    /// Cleared outside lists kept for new facet slots (their capacity is reused).
-    spare_outside: Vec<Vec<usize>>,
-    /// Scratch for compaction (old facet index to new).
-    f_map: Vec<usize>,
-    stamp: u32,
-    /// Facets created so far (the initial simplex's included), a measure of the work done.
+    /// The working store while a sequence of insertions is under way (`insert_beyond`).
+    arena: Option<Box<arena::Arena>>,
+    /// Facets created since construction began.
     created: usize,
     /// A point strictly inside (centroid of the initial simplex).
     interior: Vec<f64>,

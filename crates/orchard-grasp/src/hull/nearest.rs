@@ -30,6 +30,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
+use super::arena::Arena;
 use super::quickhull::simplex_hull;
 use super::{ConvexHull, HullError, HullOptions};
 
@@ -79,173 +80,171 @@ pub fn nearest_facet<P: AsRef<[f64]>>(
     points: &[P],
     options: &HullOptions,
 ) -> Result<(NearestFacet, ConvexHull), HullError> {
-    let (mut hull, candidates) = simplex_hull(points, options)?;
+    let (mut hull, mut arena, candidates) = simplex_hull(points, options)?;
     let out = match hull.dim {
-        2 => hull.nearest_d::<2>(&candidates),
-        3 => hull.nearest_d::<3>(&candidates),
-        4 => hull.nearest_d::<4>(&candidates),
-        5 => hull.nearest_d::<5>(&candidates),
-        6 => hull.nearest_d::<6>(&candidates),
-        7 => hull.nearest_d::<7>(&candidates),
-        _ => hull.nearest_d::<8>(&candidates),
-    }?;
-    Ok((out, hull))
+        2 => nearest_d::<2>(&hull, &mut arena, &candidates),
+        3 => nearest_d::<3>(&hull, &mut arena, &candidates),
+        4 => nearest_d::<4>(&hull, &mut arena, &candidates),
+        5 => nearest_d::<5>(&hull, &mut arena, &candidates),
+        6 => nearest_d::<6>(&hull, &mut arena, &candidates),
+        7 => nearest_d::<7>(&hull, &mut arena, &candidates),
+        _ => nearest_d::<8>(&hull, &mut arena, &candidates),
+    };
+    match out {
+        Ok(mut report) => {
+            for list in arena.outside.iter_mut() {
+                list.clear();
+            }
+            hull.finish_with(arena);
+            report.facets = hull.num_facets();
+            Ok((report, hull))
+        }
+        Err(e) => {
+            arena.release();
+            Err(e)
+        }
+    }
 }
 
-impl ConvexHull {
-    /// Support value `max_x u . x` over all points, and a maximising point's index.
-    fn support_d<const D: usize>(&self, u: &[f64]) -> (f64, usize) {
-        let mut best = (f64::NEG_INFINITY, 0);
-        for (i, x) in self.points.chunks_exact(D).enumerate() {
-            let mut s = 0.0;
-            for k in 0..D {
-                s += u[k] * x[k];
-            }
-            if s > best.0 {
-                best = (s, i);
-            }
+/// Support value `max_x u . x` over the points (flat, `D` per point), and a maximising point.
+fn support_d<const D: usize>(pts: &[f64], u: &[f64]) -> (f64, usize) {
+    let u: &[f64; D] = u.try_into().expect("D direction entries");
+    let mut best = (f64::NEG_INFINITY, 0);
+    for (i, x) in pts.chunks_exact(D).enumerate() {
+        let mut s = 0.0;
+        for k in 0..D {
+            s += u[k] * x[k];
         }
-        best
+        if s > best.0 {
+            best = (s, i);
+        }
     }
+    best
+}
 
-    fn nearest_d<const D: usize>(
-        &mut self,
-        candidates: &[usize],
-    ) -> Result<NearestFacet, HullError> {
-        let d = D;
-        let tol = self.tolerance;
-        let n = self.num_points();
-        let mut upper = f64::INFINITY;
-        let mut upper_normal = vec![0.0; d];
-        let mut apexes = 0;
-        let finish = |hull: &mut ConvexHull,
-                      offset: f64,
-                      normal: Vec<f64>,
-                      separating: bool,
-                      apexes: usize| {
-            hull.compact_with(true);
-            NearestFacet {
-                offset,
-                normal,
-                separating,
-                facets: hull.num_facets(),
-                apexes,
-                tolerance: tol,
-            }
-        };
-        // Upper bound from the 2d axis directions.
-        for k in 0..d {
-            for sign in [1.0, -1.0] {
-                let mut u = vec![0.0; d];
-                u[k] = sign;
-                let (h, _) = self.support_d::<D>(&u);
-                if h < upper {
-                    upper = h;
-                    upper_normal = u;
-                }
-            }
-        }
-        if upper <= tol {
-            return Ok(finish(self, upper, upper_normal, true, 0));
-        }
-        let mut done = vec![true; n];
-        for &i in candidates {
-            done[i] = false;
-        }
-        let simplex_facets: Vec<usize> = (0..=d).collect();
-        self.assign_outside(candidates, &simplex_facets);
-        let mut heap: BinaryHeap<Near> = simplex_facets
-            .iter()
-            .filter(|&&f| !self.f_outside[f].is_empty())
-            .map(|&f| Near(self.f_offset[f], f))
-            .collect();
-        let mut visible = Vec::new();
-        let mut new_facets = Vec::new();
-        let mut orphans = Vec::new();
-        loop {
-            // Quickhull restricted to the facets with offset <= upper, nearest first.
-            while let Some(Near(b, f0)) = heap.pop() {
-                if b > upper {
-                    heap.push(Near(b, f0));
-                    break;
-                }
-                if !self.f_alive[f0] || self.f_offset[f0] != b {
-                    // Dead, or a reused slot (its own entry was pushed when it was made).
-                    continue;
-                }
-                self.f_outside[f0].retain(|&i| !done[i]);
-                if self.f_outside[f0].is_empty() {
-                    continue;
-                }
-                // Tighten the bound with the support value in this facet's normal direction.
-                let (h, s) = self.support_d::<D>(&self.f_normal[f0 * d..(f0 + 1) * d]);
-                if h < upper {
-                    upper = h;
-                    upper_normal = self.f_normal[f0 * d..(f0 + 1) * d].to_vec();
-                    if upper <= tol {
-                        return Ok(finish(self, upper, upper_normal, true, apexes));
-                    }
-                }
-                // The apex: the support point (the farthest of all points beyond this facet,
-                // not only of its outside set), else the farthest outside point.
-                let mut apex = s;
-                if done[s] || self.dist_d::<D>(f0, s) <= tol {
-                    let mut far = f64::NEG_INFINITY;
-                    for &i in &self.f_outside[f0] {
-                        let e = self.dist_d::<D>(f0, i);
-                        if e > far {
-                            far = e;
-                            apex = i;
-                        }
-                    }
-                }
-                done[apex] = true;
-                apexes += 1;
-                self.cone_apex_d::<D>(f0, apex, &mut visible, &mut new_facets)?;
-                orphans.clear();
-                for &v in &visible {
-                    self.kill_facet(v, &mut orphans, |i| done[i]);
-                }
-                for &i in &orphans {
-                    for &(nf, _, _) in &new_facets {
-                        if self.dist_d::<D>(nf, i) > tol {
-                            self.f_outside[nf].push(i);
-                            break;
-                        }
-                    }
-                }
-                for &(nf, _, _) in &new_facets {
-                    if !self.f_outside[nf].is_empty() && self.f_offset[nf] <= upper {
-                        heap.push(Near(self.f_offset[nf], nf));
-                    }
-                }
-            }
-            // Certify the nearest facet with the support function (module docs, 2).
-            let mut best = (usize::MAX, f64::INFINITY);
-            for f in 0..self.f_offset.len() {
-                if self.f_alive[f] && self.f_offset[f] < best.1 {
-                    best = (f, self.f_offset[f]);
-                }
-            }
-            let (f, b) = best;
-            let (h, s) = self.support_d::<D>(&self.f_normal[f * d..(f + 1) * d]);
+/// The search of [`nearest_facet`] on the working store (`facets` of the report is filled in
+/// by the caller).
+fn nearest_d<const D: usize>(
+    hull: &ConvexHull,
+    arena: &mut Arena,
+    candidates: &[u32],
+) -> Result<NearestFacet, HullError> {
+    let pts = &hull.points;
+    let interior = &hull.interior;
+    let tol = hull.tolerance;
+    let n = hull.num_points();
+    let mut upper = f64::INFINITY;
+    let mut upper_normal = vec![0.0; D];
+    let mut apexes = 0;
+    let report = |offset: f64, normal: Vec<f64>, separating: bool, apexes: usize| NearestFacet {
+        offset,
+        normal,
+        separating,
+        facets: 0,
+        apexes,
+        tolerance: tol,
+    };
+    // Upper bound from the 2d axis directions.
+    for k in 0..D {
+        for sign in [1.0, -1.0] {
+            let mut u = vec![0.0; D];
+            u[k] = sign;
+            let (h, _) = support_d::<D>(pts, &u);
             if h < upper {
                 upper = h;
-                upper_normal = self.f_normal[f * d..(f + 1) * d].to_vec();
+                upper_normal = u;
             }
-            if upper <= tol {
-                return Ok(finish(self, upper, upper_normal, true, apexes));
-            }
-            if h <= b + tol || done[s] {
-                // `done[s]` (a processed point beyond a facet) only happens by round-off.
-                let normal = self.f_normal[f * d..(f + 1) * d].to_vec();
-                for list in self.f_outside.iter_mut() {
-                    list.clear();
-                }
-                return Ok(finish(self, b, normal, b <= tol, apexes));
-            }
-            self.f_outside[f].push(s);
-            heap.push(Near(b, f));
         }
+    }
+    if upper <= tol {
+        return Ok(report(upper, upper_normal, true, 0));
+    }
+    let mut done = vec![true; n];
+    for &i in candidates {
+        done[i as usize] = false;
+    }
+    let simplex_facets: Vec<u32> = (0..=D as u32).collect();
+    arena.assign_outside(pts, tol, candidates, &simplex_facets);
+    let mut heap: BinaryHeap<Near> = simplex_facets
+        .iter()
+        .map(|&f| f as usize)
+        .filter(|&f| !arena.outside[f].is_empty())
+        .map(|f| Near(arena.offset(f), f))
+        .collect();
+    loop {
+        // Quickhull restricted to the facets with offset <= upper, nearest first.
+        while let Some(Near(b, f0)) = heap.pop() {
+            if b > upper {
+                heap.push(Near(b, f0));
+                break;
+            }
+            if !arena.alive(f0) || arena.offset(f0) != b {
+                // Dead, or a reused slot (its own entry was pushed when it was made).
+                continue;
+            }
+            arena.outside[f0].retain(|&i| !done[i as usize]);
+            if arena.outside[f0].is_empty() {
+                continue;
+            }
+            // Tighten the bound with the support value in this facet's normal direction.
+            let (h, s) = support_d::<D>(pts, arena.normal(f0));
+            if h < upper {
+                upper = h;
+                upper_normal = arena.normal(f0).to_vec();
+                if upper <= tol {
+                    return Ok(report(upper, upper_normal, true, apexes));
+                }
+            }
+            // The apex: the support point (the farthest of all points beyond this facet,
+            // not only of its outside set), else the farthest outside point.
+            let mut apex = s;
+            if done[s] || arena.dist_d::<D>(pts, f0, s) <= tol {
+                let mut far = f64::NEG_INFINITY;
+                for &i in &arena.outside[f0] {
+                    let e = arena.dist_d::<D>(pts, f0, i as usize);
+                    if e > far {
+                        far = e;
+                        apex = i as usize;
+                    }
+                }
+            }
+            done[apex] = true;
+            apexes += 1;
+            arena.cone_apex::<D>(pts, interior, tol, f0, apex)?;
+            let visible = std::mem::take(&mut arena.visible);
+            for &v in &visible {
+                arena.kill(v as usize, |i| done[i as usize]);
+            }
+            arena.visible = visible;
+            arena.assign_orphans::<D>(pts, tol);
+            for &(nf, _, _) in &arena.new_facets {
+                let nf = nf as usize;
+                if !arena.outside[nf].is_empty() && arena.offset(nf) <= upper {
+                    heap.push(Near(arena.offset(nf), nf));
+                }
+            }
+        }
+        // Certify the nearest facet with the support function (module docs, 2).
+        let mut best = (usize::MAX, f64::INFINITY);
+        for f in 0..arena.slots() {
+            if arena.alive(f) && arena.offset(f) < best.1 {
+                best = (f, arena.offset(f));
+            }
+        }
+        let (f, b) = best;
+        let (h, s) = support_d::<D>(pts, arena.normal(f));
+        if h < upper {
+            upper = h;
+            upper_normal = arena.normal(f).to_vec();
+        }
+        if upper <= tol {
+            return Ok(report(upper, upper_normal, true, apexes));
+        }
+        if h <= b + tol || done[s] {
+            // `done[s]` (a processed point beyond a facet) only happens by round-off.
+            return Ok(report(b, arena.normal(f).to_vec(), b <= tol, apexes));
+        }
+        arena.outside[f].push(s as u32);
+        heap.push(Near(b, f));
     }
 }

@@ -1,0 +1,598 @@
+//! The working facet store of the quickhull, and the quickhull step on it.
+//!
+//! During construction every facet is one record in each of two flat arrays, so that a facet
+//! visited by the horizon search or the ridge walk costs two or three cache lines instead of
+//! one per field:
+//!
+//! - `int` (`u32`, stride `3d + 2`): the `d` vertices, the `d` neighbours (`neighbours[i]` is
+//!   across the ridge opposite `vertices[i]`), the `d` new facets built on the facet's ridges
+//!   in the current step, the visit mark and the alive flag;
+//! - `real` (`f64`, stride `d + 2`): the outward unit normal, the offset and the current apex's
+//!   distance above the facet.
+//!
+//! Dead slots are reused by new facets; the whole store goes back to a thread-local pool when a
+//! build ends, so repeated builds neither grow vectors nor touch fresh pages.
+//! [`ConvexHull`](super::ConvexHull) keeps only the compacted public arrays.
+
+use std::cell::RefCell;
+
+use super::linalg::{dot, hyperplane_normal, MAX_DIM};
+use super::HullError;
+
+/// "No facet" in the `u32` fields.
+pub(super) const NONE: u32 = u32::MAX;
+
+const fn int_stride(d: usize) -> usize {
+    3 * d + 2
+}
+
+const fn real_stride(d: usize) -> usize {
+    d + 2
+}
+
+fn topology(message: &str) -> HullError {
+    HullError::Topology {
+        message: message.into(),
+    }
+}
+
+/// The working facet store (module docs).
+#[derive(Clone, Debug, Default)]
+pub(super) struct Arena {
+    pub(super) dim: usize,
+    int: Vec<u32>,
+    real: Vec<f64>,
+    /// Outside points of each facet slot.
+    pub(super) outside: Vec<Vec<u32>>,
+    free: Vec<u32>,
+    stamp: u32,
+    /// Facets created since the build began.
+    pub(super) created: usize,
+    /// Scratch of one step: visible facets, new facets `(facet, visible parent, slot)`.
+    pub(super) visible: Vec<u32>,
+    pub(super) new_facets: Vec<(u32, u32, u32)>,
+    pub(super) orphans: Vec<u32>,
+}
+
+thread_local! {
+    static POOL: RefCell<Option<Box<Arena>>> = const { RefCell::new(None) };
+}
+
+impl Arena {
+    /// An empty store for dimension `dim`, reusing this thread's pooled buffers if any.
+    pub(super) fn take(dim: usize) -> Box<Arena> {
+        let mut a = POOL.with(|p| p.borrow_mut().take()).unwrap_or_default();
+        a.dim = dim;
+        a.int.clear();
+        a.real.clear();
+        a.outside.iter_mut().for_each(Vec::clear);
+        a.free.clear();
+        a.stamp = 0;
+        a.created = 0;
+        a.visible.clear();
+        a.new_facets.clear();
+        a.orphans.clear();
+        // Every slot is reused from scratch: mark all existing outside lists as spare by
+        // keeping them in `outside` beyond the slot count (`slots()` uses `real`).
+        a
+    }
+
+    /// Returns the buffers to this thread's pool.
+    pub(super) fn release(self: Box<Arena>) {
+        POOL.with(|p| *p.borrow_mut() = Some(self));
+    }
+
+    /// Number of slots, dead ones included.
+    #[inline]
+    pub(super) fn slots(&self) -> usize {
+        self.real.len() / real_stride(self.dim)
+    }
+
+    #[inline]
+    pub(super) fn alive(&self, f: usize) -> bool {
+        let d = self.dim;
+        self.int[f * int_stride(d) + 3 * d + 1] != 0
+    }
+
+    #[inline]
+    pub(super) fn normal(&self, f: usize) -> &[f64] {
+        let d = self.dim;
+        &self.real[f * real_stride(d)..f * real_stride(d) + d]
+    }
+
+    #[inline]
+    pub(super) fn offset(&self, f: usize) -> f64 {
+        let d = self.dim;
+        self.real[f * real_stride(d) + d]
+    }
+
+    #[inline]
+    pub(super) fn vertices(&self, f: usize) -> &[u32] {
+        let d = self.dim;
+        &self.int[f * int_stride(d)..f * int_stride(d) + d]
+    }
+
+    #[inline]
+    pub(super) fn neighbors(&self, f: usize) -> &[u32] {
+        let d = self.dim;
+        &self.int[f * int_stride(d) + d..f * int_stride(d) + 2 * d]
+    }
+
+    #[inline]
+    fn normal_d<const D: usize>(&self, f: usize) -> &[f64; D] {
+        let r = f * real_stride(D);
+        self.real[r..r + D].try_into().expect("D normal entries")
+    }
+
+    #[inline]
+    fn verts_d<const D: usize>(&self, f: usize) -> [u32; D] {
+        let r = f * int_stride(D);
+        self.int[r..r + D].try_into().expect("D vertex slots")
+    }
+
+    #[inline]
+    fn neigh_d<const D: usize>(&self, f: usize) -> [u32; D] {
+        let r = f * int_stride(D) + D;
+        self.int[r..r + D].try_into().expect("D neighbour slots")
+    }
+
+    #[inline]
+    fn set_neigh<const D: usize>(&mut self, f: usize, slot: usize, g: u32) {
+        self.int[f * int_stride(D) + D + slot] = g;
+    }
+
+    #[inline]
+    fn neigh_at<const D: usize>(&self, f: usize, slot: usize) -> u32 {
+        self.int[f * int_stride(D) + D + slot]
+    }
+
+    #[inline]
+    fn new_at<const D: usize>(&self, f: usize, slot: usize) -> u32 {
+        self.int[f * int_stride(D) + 2 * D + slot]
+    }
+
+    #[inline]
+    fn mark<const D: usize>(&self, f: usize) -> u32 {
+        self.int[f * int_stride(D) + 3 * D]
+    }
+
+    #[inline]
+    fn set_mark<const D: usize>(&mut self, f: usize, m: u32) {
+        self.int[f * int_stride(D) + 3 * D] = m;
+    }
+
+    #[inline]
+    fn apex_dist(&self, f: usize) -> f64 {
+        let d = self.dim;
+        self.real[f * real_stride(d) + d + 1]
+    }
+
+    #[inline]
+    fn set_apex_dist(&mut self, f: usize, h: f64) {
+        let d = self.dim;
+        self.real[f * real_stride(d) + d + 1] = h;
+    }
+
+    /// Signed distance of point `i` above facet `f` (`n . x - b`).
+    #[inline]
+    pub(super) fn dist_d<const D: usize>(&self, pts: &[f64], f: usize, i: usize) -> f64 {
+        let r = f * real_stride(D);
+        let nb: &[f64; D] = self.real[r..r + D].try_into().expect("D normal entries");
+        let x: &[f64; D] = pts[i * D..(i + 1) * D]
+            .try_into()
+            .expect("D point coordinates");
+        let mut s = 0.0;
+        for k in 0..D {
+            s += nb[k] * x[k];
+        }
+        s - self.real[r + D]
+    }
+
+    /// Runtime-dimension [`Self::dist_d`].
+    pub(super) fn dist(&self, pts: &[f64], f: usize, i: usize) -> f64 {
+        let d = self.dim;
+        dot(self.normal(f), &pts[i * d..(i + 1) * d]) - self.offset(f)
+    }
+
+    /// Stores a facet through `verts` in a free slot or a new one (neighbours unset) and
+    /// returns it. `hint = (v, g, d_v, d_g, s)`: the facet replaces visible `v` next to hidden
+    /// `g` (apex distances `d_v > 0 >= d_g`, apex `verts[s]`), so its normal is
+    /// `d_v n_g - d_g n_v` normalised (outward by construction: the interior stays beneath),
+    /// used unless `n_v` and `n_g` are nearly parallel. Otherwise, and without a hint, the
+    /// normal is a Householder QR of the vertices, oriented away from `interior`.
+    pub(super) fn push_facet<const D: usize>(
+        &mut self,
+        pts: &[f64],
+        interior: &[f64],
+        verts: &[u32; D],
+        hint: Option<(usize, usize, f64, f64, usize)>,
+    ) -> u32 {
+        let mut normal = [0.0_f64; D];
+        let mut offset = f64::NAN;
+        if let Some((v, g, dv, dg, s)) = hint {
+            let (nv, ng) = (self.normal_d::<D>(v), self.normal_d::<D>(g));
+            let mut len2 = 0.0;
+            for k in 0..D {
+                normal[k] = dv * ng[k] - dg * nv[k];
+                len2 += normal[k] * normal[k];
+            }
+            let len = len2.sqrt();
+            if len > 1e-4 * (dv + dg.abs()) {
+                let apex = verts[s] as usize;
+                let x = &pts[apex * D..(apex + 1) * D];
+                let mut b = 0.0;
+                for k in 0..D {
+                    normal[k] /= len;
+                    b += normal[k] * x[k];
+                }
+                offset = b;
+            }
+        }
+        if offset.is_nan() {
+            let mut buf = [0.0_f64; MAX_DIM * MAX_DIM];
+            for (r, &v) in verts.iter().enumerate() {
+                let v = v as usize;
+                buf[r * D..(r + 1) * D].copy_from_slice(&pts[v * D..(v + 1) * D]);
+            }
+            let mut n = [0.0_f64; MAX_DIM];
+            hyperplane_normal(D, &buf, &mut n);
+            normal.copy_from_slice(&n[..D]);
+            offset = 0.0;
+            for &v in verts {
+                let v = v as usize;
+                offset += dot(&normal, &pts[v * D..(v + 1) * D]);
+            }
+            offset /= D as f64;
+            if dot(&normal, interior) > offset {
+                normal.iter_mut().for_each(|x| *x = -*x);
+                offset = -offset;
+            }
+        }
+        self.created += 1;
+        let (si, sr) = (int_stride(D), real_stride(D));
+        let id = match self.free.pop() {
+            Some(id) => id as usize,
+            None => {
+                let id = self.slots();
+                self.int.resize((id + 1) * si, NONE);
+                self.real.resize((id + 1) * sr, 0.0);
+                if self.outside.len() <= id {
+                    self.outside.push(Vec::new());
+                }
+                id
+            }
+        };
+        let rec = &mut self.int[id * si..(id + 1) * si];
+        rec[..D].copy_from_slice(verts);
+        rec[D..3 * D].fill(NONE);
+        rec[3 * D] = 0;
+        rec[3 * D + 1] = 1;
+        let rr = &mut self.real[id * sr..(id + 1) * sr];
+        rr[..D].copy_from_slice(&normal);
+        rr[D] = offset;
+        rr[D + 1] = 0.0;
+        self.outside[id].clear();
+        id as u32
+    }
+
+    /// Appends a facet with known neighbours, normal and offset (rebuilding a store from a
+    /// finished hull).
+    pub(super) fn push_raw(&mut self, verts: &[u32], neigh: &[u32], normal: &[f64], offset: f64) {
+        let d = self.dim;
+        let id = self.slots();
+        self.int.extend_from_slice(verts);
+        self.int.extend_from_slice(neigh);
+        self.int.extend(std::iter::repeat_n(NONE, d));
+        self.int.extend_from_slice(&[0, 1]);
+        self.real.extend_from_slice(normal);
+        self.real.extend_from_slice(&[offset, 0.0]);
+        if self.outside.len() <= id {
+            self.outside.push(Vec::new());
+        }
+        self.outside[id].clear();
+    }
+
+    /// Kills facet `f` (its slot becomes reusable) and moves its outside points, other than
+    /// those `skip` rejects, to `self.orphans`.
+    pub(super) fn kill(&mut self, f: usize, skip: impl Fn(u32) -> bool) {
+        let d = self.dim;
+        self.int[f * int_stride(d) + 3 * d + 1] = 0;
+        let list = &mut self.outside[f];
+        self.orphans.extend(list.drain(..).filter(|&i| !skip(i)));
+        self.free.push(f as u32);
+    }
+
+    /// Gives each candidate point to the first facet (of `facets`) it is strictly above.
+    pub(super) fn assign_outside(
+        &mut self,
+        pts: &[f64],
+        tol: f64,
+        candidates: &[u32],
+        facets: &[u32],
+    ) {
+        for &i in candidates {
+            for &f in facets {
+                if self.dist(pts, f as usize, i as usize) > tol {
+                    self.outside[f as usize].push(i);
+                    break;
+                }
+            }
+        }
+    }
+
+    /// Hands `self.orphans` to the first new facet each is strictly above (points above none
+    /// are inside the new hull and dropped).
+    pub(super) fn assign_orphans<const D: usize>(&mut self, pts: &[f64], tol: f64) {
+        let orphans = std::mem::take(&mut self.orphans);
+        for &i in &orphans {
+            for k in 0..self.new_facets.len() {
+                let nf = self.new_facets[k].0 as usize;
+                if self.dist_d::<D>(pts, nf, i as usize) > tol {
+                    self.outside[nf].push(i);
+                    break;
+                }
+            }
+        }
+        self.orphans = orphans;
+        self.orphans.clear();
+    }
+
+    /// One quickhull step: finds the facets visible from `apex` (a point above facet `f0`) by a
+    /// connected search, cones the horizon to the apex and links the new facets. On return
+    /// `self.visible` lists the visible facets (still alive: the caller kills them after taking
+    /// their outside points) and `self.new_facets` the new ones.
+    pub(super) fn cone_apex<const D: usize>(
+        &mut self,
+        pts: &[f64],
+        interior: &[f64],
+        tol: f64,
+        f0: usize,
+        apex: usize,
+    ) -> Result<(), HullError> {
+        // Marks: `2 stamp + 1` visible in this step, `2 stamp` seen and hidden.
+        if self.stamp >= (u32::MAX >> 1) - 1 {
+            for f in 0..self.slots() {
+                self.set_mark::<D>(f, 0);
+            }
+            self.stamp = 0;
+        }
+        self.stamp += 1;
+        let stamp = self.stamp;
+        let (seen, vis) = (stamp << 1, (stamp << 1) | 1);
+        let mut visible = std::mem::take(&mut self.visible);
+        let mut new_facets = std::mem::take(&mut self.new_facets);
+        visible.clear();
+        new_facets.clear();
+        visible.push(f0 as u32);
+        self.set_mark::<D>(f0, vis);
+        let h0 = self.dist_d::<D>(pts, f0, apex);
+        self.set_apex_dist(f0, h0);
+        let mut k = 0;
+        while k < visible.len() {
+            let v = visible[k] as usize;
+            k += 1;
+            for g in self.neigh_d::<D>(v) {
+                let g = g as usize;
+                if self.mark::<D>(g) >> 1 == stamp {
+                    continue;
+                }
+                let h = self.dist_d::<D>(pts, g, apex);
+                self.set_apex_dist(g, h);
+                if h > tol {
+                    self.set_mark::<D>(g, vis);
+                    visible.push(g as u32);
+                } else {
+                    self.set_mark::<D>(g, seen);
+                }
+            }
+        }
+        // Cone the horizon ridges to the apex (normals from the pencil of the two facets
+        // around each horizon ridge, `push_facet`).
+        let result = (|| {
+            for &v in visible.iter() {
+                let v = v as usize;
+                let dv = self.apex_dist(v);
+                let nb = self.neigh_d::<D>(v);
+                for (s, &g) in nb.iter().enumerate() {
+                    let g = g as usize;
+                    if self.mark::<D>(g) == vis {
+                        continue;
+                    }
+                    let mut verts = self.verts_d::<D>(v);
+                    verts[s] = apex as u32;
+                    let dg = self.apex_dist(g);
+                    let nf = self.push_facet::<D>(pts, interior, &verts, Some((v, g, dv, dg, s)));
+                    self.set_neigh::<D>(nf as usize, s, g as u32);
+                    self.int[v * int_stride(D) + 2 * D + s] = nf;
+                    // Repoint g's link from v to nf.
+                    let slot = self
+                        .neigh_d::<D>(g)
+                        .iter()
+                        .position(|&x| x as usize == v)
+                        .ok_or_else(|| topology("horizon facet does not link back"))?;
+                    self.set_neigh::<D>(g, slot, nf);
+                    new_facets.push((nf, v as u32, s as u32));
+                }
+            }
+            // Link new facets to each other: the neighbour of new facet F1 (from visible v,
+            // horizon slot s) across slot t is found by rotating around the (d-3)-face
+            // K = v \ {v[s], v[t]} through visible facets until the horizon is met. In the
+            // current facet `cur`, `cross` is the slot of the vertex left behind when moving
+            // on and `keep` the slot of the other vertex outside K.
+            for &(f1, v, s) in new_facets.iter() {
+                let (f1, v, s) = (f1 as usize, v as usize, s as usize);
+                for t in 0..D {
+                    if t == s || self.neigh_at::<D>(f1, t) != NONE {
+                        continue;
+                    }
+                    let (mut cur, mut cross, mut keep) = (v, t, s);
+                    let mut steps = 0;
+                    loop {
+                        let next = self.neigh_at::<D>(cur, cross) as usize;
+                        if self.mark::<D>(next) != vis {
+                            // The new facet on that horizon ridge replaces cur's vertex at
+                            // `cross` by the apex, so cur's `keep` vertex has the same slot.
+                            let f2 = self.new_at::<D>(cur, cross);
+                            if f2 == NONE || self.neigh_at::<D>(f2 as usize, keep) != NONE {
+                                return Err(topology("horizon ridge walk found no free new facet"));
+                            }
+                            self.set_neigh::<D>(f1, t, f2);
+                            self.set_neigh::<D>(f2 as usize, keep, f1 as u32);
+                            break;
+                        }
+                        let back = self
+                            .neigh_d::<D>(next)
+                            .iter()
+                            .position(|&x| x as usize == cur)
+                            .ok_or_else(|| topology("visible facet does not link back"))?;
+                        let kv = self.int[cur * int_stride(D) + keep];
+                        let kslot = self
+                            .verts_d::<D>(next)
+                            .iter()
+                            .position(|&x| x == kv)
+                            .ok_or_else(|| topology("facet adjacency lost a vertex"))?;
+                        (cur, cross, keep) = (next, kslot, back);
+                        steps += 1;
+                        if steps > visible.len() + 1 {
+                            return Err(topology("horizon ridge walk did not close"));
+                        }
+                    }
+                }
+            }
+            Ok(())
+        })();
+        self.visible = visible;
+        self.new_facets = new_facets;
+        result
+    }
+
+    /// The quickhull loop: while some facet of `stack` has outside points, take its farthest
+    /// point, remove the facets it sees and cone the horizon to it.
+    pub(super) fn process<const D: usize>(
+        &mut self,
+        pts: &[f64],
+        interior: &[f64],
+        tol: f64,
+        mut stack: Vec<u32>,
+    ) -> Result<(), HullError> {
+        while let Some(f0) = stack.pop() {
+            let f0 = f0 as usize;
+            if !self.alive(f0) || self.outside[f0].is_empty() {
+                continue;
+            }
+            let mut apex = self.outside[f0][0] as usize;
+            let mut far = f64::NEG_INFINITY;
+            for &i in &self.outside[f0] {
+                let h = self.dist_d::<D>(pts, f0, i as usize);
+                if h > far {
+                    far = h;
+                    apex = i as usize;
+                }
+            }
+            self.cone_apex::<D>(pts, interior, tol, f0, apex)?;
+            let visible = std::mem::take(&mut self.visible);
+            for &v in &visible {
+                self.kill(v as usize, |i| i as usize == apex);
+            }
+            self.visible = visible;
+            self.assign_orphans::<D>(pts, tol);
+            for &(nf, _, _) in &self.new_facets {
+                if !self.outside[nf as usize].is_empty() {
+                    stack.push(nf);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Runtime-dimension [`Self::process`].
+    pub(super) fn process_dyn(
+        &mut self,
+        pts: &[f64],
+        interior: &[f64],
+        tol: f64,
+        stack: Vec<u32>,
+    ) -> Result<(), HullError> {
+        match self.dim {
+            2 => self.process::<2>(pts, interior, tol, stack),
+            3 => self.process::<3>(pts, interior, tol, stack),
+            4 => self.process::<4>(pts, interior, tol, stack),
+            5 => self.process::<5>(pts, interior, tol, stack),
+            6 => self.process::<6>(pts, interior, tol, stack),
+            7 => self.process::<7>(pts, interior, tol, stack),
+            _ => self.process::<8>(pts, interior, tol, stack),
+        }
+    }
+
+    /// Runtime-dimension [`Self::push_facet`] without a hint.
+    pub(super) fn push_facet_dyn(&mut self, pts: &[f64], interior: &[f64], verts: &[u32]) -> u32 {
+        fn go<const D: usize>(a: &mut Arena, pts: &[f64], interior: &[f64], verts: &[u32]) -> u32 {
+            let v: [u32; D] = verts.try_into().expect("D vertices");
+            a.push_facet::<D>(pts, interior, &v, None)
+        }
+        match self.dim {
+            2 => go::<2>(self, pts, interior, verts),
+            3 => go::<3>(self, pts, interior, verts),
+            4 => go::<4>(self, pts, interior, verts),
+            5 => go::<5>(self, pts, interior, verts),
+            6 => go::<6>(self, pts, interior, verts),
+            7 => go::<7>(self, pts, interior, verts),
+            _ => go::<8>(self, pts, interior, verts),
+        }
+    }
+
+    /// Sets neighbour `slot` of facet `f` (runtime dimension).
+    pub(super) fn link(&mut self, f: usize, slot: usize, g: u32) {
+        let d = self.dim;
+        self.int[f * int_stride(d) + d + slot] = g;
+    }
+
+    /// Alive facet slots, ascending.
+    pub(super) fn alive_facets(&self) -> Vec<u32> {
+        (0..self.slots())
+            .filter(|&f| self.alive(f))
+            .map(|f| f as u32)
+            .collect()
+    }
+
+    /// The number of alive facets.
+    pub(super) fn alive_count(&self) -> usize {
+        (0..self.slots()).filter(|&f| self.alive(f)).count()
+    }
+
+    /// Compacts the store in place: alive facets keep their order and get indices
+    /// `0..alive_count()`, neighbours are renumbered, outside sets must be empty.
+    pub(super) fn compact_in_place(&mut self) {
+        let d = self.dim;
+        let (si, sr) = (int_stride(d), real_stride(d));
+        let n = self.slots();
+        let mut map = vec![NONE; n];
+        let mut next = 0usize;
+        for (f, m) in map.iter_mut().enumerate() {
+            if self.alive(f) {
+                *m = next as u32;
+                next += 1;
+            }
+        }
+        let mut w = 0usize;
+        for f in 0..n {
+            if map[f] == NONE {
+                continue;
+            }
+            if w != f {
+                self.int.copy_within(f * si..(f + 1) * si, w * si);
+                self.real.copy_within(f * sr..(f + 1) * sr, w * sr);
+                self.outside.swap(w, f);
+            }
+            for slot in 0..d {
+                let g = self.int[w * si + d + slot];
+                self.int[w * si + d + slot] = map[g as usize];
+            }
+            self.int[w * si + 2 * d..w * si + 3 * d].fill(NONE);
+            w += 1;
+        }
+        self.int.truncate(next * si);
+        self.real.truncate(next * sr);
+        self.free.clear();
+    }
+}
