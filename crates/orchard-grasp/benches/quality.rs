@@ -5,12 +5,16 @@ use nalgebra::{Point3, Rotation3, Vector3};
 use orchard_contact::{Contact, ContactModel};
 use orchard_grasp::hull::ConvexHull;
 use orchard_grasp::quality::{grasp_quality, primitive_wrenches, QualityOptions};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 fn main() {
     divan::main();
 }
 
-/// `n` contacts spread on a 40 mm sphere (Fibonacci lattice, tilted), inward normals.
+/// `n` contacts spread on a 40 mm sphere (Fibonacci lattice, tilted), inward normals. The
+/// worst case for the epsilon search: its wrench space is nearly round, so the inner polytope
+/// must take almost every primitive wrench (module docs of `hull::nearest`).
 fn spread(n: usize, model: ContactModel) -> Vec<Contact> {
     let rot = Rotation3::from_euler_angles(0.3, -0.7, 1.1);
     let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
@@ -21,6 +25,27 @@ fn spread(n: usize, model: ContactModel) -> Vec<Contact> {
             let a = golden * i as f64;
             let d = rot * Vector3::new(r * a.cos(), r * a.sin(), z);
             Contact::new(Point3::from(d * 0.04), -d, model).unwrap()
+        })
+        .collect()
+}
+
+/// Grasps of the benchmark sets: `SET` grasps of `n` contacts drawn uniformly on a 61 mm
+/// citrus (radius 30.5 mm) within `max_polar` of the palm direction (`PI`: the whole sphere;
+/// smaller: an enveloping grasp from one side), inward normals, seeded.
+const SET: usize = 16;
+fn random_set(n: usize, max_polar: f64, model: ContactModel) -> Vec<Vec<Contact>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(2026);
+    (0..SET)
+        .map(|_| {
+            (0..n)
+                .map(|_| {
+                    let c = 1.0 - rng.random_range(0.0..1.0) * (1.0 - max_polar.cos());
+                    let s = (1.0 - c * c).sqrt();
+                    let a = rng.random_range(0.0..std::f64::consts::TAU);
+                    let d = Vector3::new(s * a.cos(), s * a.sin(), -c);
+                    Contact::new(Point3::from(d * 0.0305), -d, model).unwrap()
+                })
+                .collect()
         })
         .collect()
 }
@@ -69,6 +94,44 @@ fn epsilon_l1_fast_13_contacts(bencher: Bencher, model: usize) {
         ..Default::default()
     };
     bencher.bench(|| grasp_quality(black_box(&contacts), Point3::origin(), &opts).unwrap());
+}
+
+/// epsilon_l1 only, 16 random grasps of 13 contacts anywhere on a 61 mm citrus, 8-edge cones
+/// (point, soft, patch); the reported time is per grasp (items).
+#[divan::bench(args = [0, 1, 2])]
+fn epsilon_l1_fast_13_random_contacts(bencher: Bencher, model: usize) {
+    let set = random_set(13, std::f64::consts::PI, models()[model].1);
+    let opts = QualityOptions {
+        compute_linf: false,
+        compute_volume: false,
+        ..Default::default()
+    };
+    bencher
+        .counter(divan::counter::ItemsCount::new(SET))
+        .bench(|| {
+            for contacts in &set {
+                black_box(grasp_quality(black_box(contacts), Point3::origin(), &opts).unwrap());
+            }
+        });
+}
+
+/// epsilon_l1 only, 16 enveloping grasps of 13 contacts within 120 degrees of the palm
+/// direction on a 61 mm citrus, 8-edge cones; per grasp.
+#[divan::bench(args = [0, 1, 2])]
+fn epsilon_l1_fast_13_enveloping_contacts(bencher: Bencher, model: usize) {
+    let set = random_set(13, 120f64.to_radians(), models()[model].1);
+    let opts = QualityOptions {
+        compute_linf: false,
+        compute_volume: false,
+        ..Default::default()
+    };
+    bencher
+        .counter(divan::counter::ItemsCount::new(SET))
+        .bench(|| {
+            for contacts in &set {
+                black_box(grasp_quality(black_box(contacts), Point3::origin(), &opts).unwrap());
+            }
+        });
 }
 
 /// Both epsilons (L1 and exact L-infinity), 13 contacts, 8-edge cones.

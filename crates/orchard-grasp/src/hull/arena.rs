@@ -52,6 +52,30 @@ pub(super) struct Arena {
     pub(super) visible: Vec<u32>,
     pub(super) new_facets: Vec<(u32, u32, u32)>,
     pub(super) orphans: Vec<u32>,
+    /// Ridge table of one step (open addressing; an entry is live when its generation is the
+    /// step's) and each new ridge's table position and code.
+    ridges: Vec<RidgeEntry>,
+    ridge_pos: Vec<(u32, u32)>,
+    ridge_gen: u32,
+    /// Link new facets by the ridge walk only (tests compare the two ways).
+    pub(super) force_walk: bool,
+}
+
+/// A ridge shared by two new facets of a step: `key` packs its vertices other than the apex,
+/// ascending, in fields just wide enough for the point indices; `xor` is the xor of the two
+/// sharers' `facet << 3 | slot` codes; `meta` is `generation << 2 | seen` with `seen` (capped at
+/// 3) exactly two on a valid horizon.
+#[derive(Clone, Copy, Debug, Default)]
+struct RidgeEntry {
+    key: u64,
+    xor: u32,
+    meta: u32,
+}
+
+/// Bits per vertex field of a ridge key for `n` points, if `d - 2` fields fit 64 bits.
+pub(super) fn ridge_key_bits(n: usize, d: usize) -> Option<u32> {
+    let bits = (usize::BITS - n.leading_zeros()).max(1);
+    (d >= 3 && (d as u32 - 2) * bits <= 64).then_some(bits)
 }
 
 thread_local! {
@@ -63,6 +87,7 @@ impl Arena {
     pub(super) fn take(dim: usize) -> Box<Arena> {
         let mut a = POOL.with(|p| p.borrow_mut().take()).unwrap_or_default();
         a.dim = dim;
+        a.force_walk = false;
         a.int.clear();
         a.real.clear();
         a.outside.iter_mut().for_each(Vec::clear);
@@ -221,8 +246,9 @@ impl Arena {
                 let apex = verts[s] as usize;
                 let x = &pts[apex * D..(apex + 1) * D];
                 let mut b = 0.0;
+                let inv = 1.0 / len;
                 for k in 0..D {
-                    normal[k] /= len;
+                    normal[k] *= inv;
                     b += normal[k] * x[k];
                 }
                 offset = b;
@@ -271,7 +297,8 @@ impl Arena {
         rr[..D].copy_from_slice(&normal);
         rr[D] = offset;
         rr[D + 1] = 0.0;
-        self.outside[id].clear();
+        // Killed facets' lists were drained and `take` clears the pooled ones.
+        debug_assert!(self.outside[id].is_empty());
         id as u32
     }
 
@@ -414,6 +441,11 @@ impl Arena {
                     new_facets.push((nf, v as u32, s as u32));
                 }
             }
+            if let Some(bits) = ridge_key_bits(pts.len() / D, D) {
+                if self.slots() < (1 << 29) && !self.force_walk {
+                    return self.link_by_ridge_table::<D>(&new_facets, bits);
+                }
+            }
             // Link new facets to each other: the neighbour of new facet F1 (from visible v,
             // horizon slot s) across slot t is found by rotating around the (d-3)-face
             // K = v \ {v[s], v[t]} through visible facets until the horizon is met. In the
@@ -464,6 +496,101 @@ impl Arena {
         self.visible = visible;
         self.new_facets = new_facets;
         result
+    }
+
+    /// Links the new facets of a step to each other by their shared ridges. The ridge of new
+    /// facet F opposite slot t is the apex plus F's other vertices but the one at t; each such
+    /// ridge is shared by exactly two new facets (every (d-3)-face of the horizon lies on two
+    /// horizon ridges), so a table keyed on the ridge's `d - 2` non-apex vertices, holding the
+    /// xor of the two sharers' codes, gives each side its partner in a second pass. Both passes
+    /// are nearly free of unpredictable branches (a sorting network, a sparse table), which
+    /// is what makes this faster than walking around the (d-3)-faces through visible facets.
+    fn link_by_ridge_table<const D: usize>(
+        &mut self,
+        new_facets: &[(u32, u32, u32)],
+        bits: u32,
+    ) -> Result<(), HullError> {
+        let per = D - 1;
+        let unique = new_facets.len() * per / 2 + 1;
+        let cap = (2 * unique).next_power_of_two().max(16);
+        if self.ridges.len() < cap {
+            self.ridges.resize(cap, RidgeEntry::default());
+        }
+        // Only the first `cap` entries are used, so a small step stays in cache.
+        let mask = (cap - 1) as u64;
+        let shift = 64 - mask.count_ones();
+        self.ridge_gen += 1;
+        if self.ridge_gen >= 1 << 30 {
+            self.ridges.iter_mut().for_each(|e| e.meta = 0);
+            self.ridge_gen = 1;
+        }
+        let gen = self.ridge_gen;
+        let mut pos = std::mem::take(&mut self.ridge_pos);
+        pos.clear();
+        for &(f1, _, s) in new_facets {
+            let (f1, s) = (f1 as usize, s as usize);
+            // The horizon ridge's vertices as `vertex << 8 | slot`, sorted by a
+            // branch-free odd-even transposition network (the apex slot sorts last).
+            let fv = self.verts_d::<D>(f1);
+            let mut r = [u64::MAX; D];
+            for (slot, &x) in fv.iter().enumerate() {
+                if slot != s {
+                    r[slot] = ((x as u64) << 8) | slot as u64;
+                }
+            }
+            for round in 0..D {
+                let mut j = round & 1;
+                while j + 1 < D {
+                    let (a, b) = (r[j], r[j + 1]);
+                    r[j] = a.min(b);
+                    r[j + 1] = a.max(b);
+                    j += 2;
+                }
+            }
+            // key(skip) = the sorted vertices but r[skip], from prefix and suffix packings.
+            let mut prefix = [0u64; D];
+            let mut suffix = [0u64; D];
+            for j in 1..per {
+                prefix[j] = (prefix[j - 1] << bits) | (r[j - 1] >> 8);
+            }
+            for j in (0..per - 1).rev() {
+                suffix[j] =
+                    suffix[j + 1] | ((r[j + 1] >> 8) << (bits * (per as u32 - 2 - j as u32)));
+            }
+            for skip in 0..per {
+                // For skip = 0 the shift can reach 64, but then the prefix is 0.
+                let key = prefix[skip].wrapping_shl(bits * (per - 1 - skip) as u32) | suffix[skip];
+                let code = ((f1 as u32) << 3) | (r[skip] & 0xff) as u32;
+                let mut h = key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift;
+                loop {
+                    let e = &mut self.ridges[h as usize];
+                    let fresh = e.meta >> 2 != gen;
+                    if fresh || e.key == key {
+                        let (xor, seen) = if fresh { (0, 0) } else { (e.xor, e.meta & 3) };
+                        *e = RidgeEntry {
+                            key,
+                            xor: xor ^ code,
+                            meta: (gen << 2) | (seen + 1).min(3),
+                        };
+                        break;
+                    }
+                    h = (h + 1) & mask;
+                }
+                pos.push((h as u32, code));
+            }
+        }
+        let mut bad = false;
+        for &(h, code) in &pos {
+            let e = self.ridges[h as usize];
+            bad |= e.meta & 3 != 2;
+            let partner = e.xor ^ code;
+            self.set_neigh::<D>((code >> 3) as usize, (code & 7) as usize, partner >> 3);
+        }
+        self.ridge_pos = pos;
+        if bad {
+            return Err(topology("a new ridge is not shared by exactly two facets"));
+        }
+        Ok(())
     }
 
     /// The quickhull loop: while some facet of `stack` has outside points, take its farthest

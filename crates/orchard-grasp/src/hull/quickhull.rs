@@ -65,7 +65,17 @@ pub(super) fn build<P: AsRef<[f64]>>(
     points: &[P],
     options: &HullOptions,
 ) -> Result<ConvexHull, HullError> {
+    build_linking(points, options, false)
+}
+
+/// [`build`], linking new facets by the ridge walk only when `walk` (tests compare the two).
+fn build_linking<P: AsRef<[f64]>>(
+    points: &[P],
+    options: &HullOptions,
+    walk: bool,
+) -> Result<ConvexHull, HullError> {
     let (mut hull, mut arena, candidates) = simplex_hull(points, options)?;
+    arena.force_walk = walk;
     let facets: Vec<u32> = (0..=hull.dim as u32).collect();
     arena.assign_outside(&hull.points, hull.tolerance, &candidates, &facets);
     let done = arena.process_dyn(&hull.points, &hull.interior, hull.tolerance, facets);
@@ -398,5 +408,65 @@ impl ConvexHull {
         if let Some(a) = self.arena.take() {
             self.finish_with(a);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Facets as sorted vertex lists with their sorted neighbours' vertex lists.
+    fn signature(h: &ConvexHull) -> Vec<(Vec<usize>, Vec<Vec<usize>>)> {
+        let sorted = |f: usize| {
+            let mut v = h.facet(f).vertices.to_vec();
+            v.sort_unstable();
+            v
+        };
+        let mut out: Vec<_> = (0..h.num_facets())
+            .map(|f| {
+                let mut nb: Vec<Vec<usize>> =
+                    h.facet(f).neighbors.iter().map(|&g| sorted(g)).collect();
+                nb.sort();
+                (sorted(f), nb)
+            })
+            .collect();
+        out.sort();
+        out
+    }
+
+    #[test]
+    fn ridge_table_and_ridge_walk_link_the_same_facets() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut rnd = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for (d, n) in [(3, 200), (4, 120), (5, 60), (6, 50), (7, 30)] {
+            let pts: Vec<Vec<f64>> = (0..n).map(|_| (0..d).map(|_| rnd()).collect()).collect();
+            let opts = HullOptions::default();
+            let table = build_linking(&pts, &opts, false).unwrap();
+            let walk = build_linking(&pts, &opts, true).unwrap();
+            assert!(
+                table.num_facets() > 2 * d,
+                "{d}-D hull too small to compare"
+            );
+            assert_eq!(signature(&table), signature(&walk), "{d}-D");
+            assert_eq!(table.facets_created(), walk.facets_created());
+        }
+    }
+
+    #[test]
+    fn ridge_keys_fit_or_fall_back_to_the_walk() {
+        assert_eq!(ridge_key_bits_for_test(104, 6), Some(7));
+        assert_eq!(ridge_key_bits_for_test(65_535, 6), Some(16));
+        assert_eq!(ridge_key_bits_for_test(65_536, 6), None);
+        assert_eq!(ridge_key_bits_for_test(1_000, 8), Some(10));
+        assert_eq!(ridge_key_bits_for_test(100, 2), None);
+    }
+
+    fn ridge_key_bits_for_test(n: usize, d: usize) -> Option<u32> {
+        super::super::arena::ridge_key_bits(n, d)
     }
 }
