@@ -83,55 +83,66 @@ fn epsilon_l1_13_contacts(bencher: Bencher, model: usize) {
     bencher.bench(|| grasp_quality(black_box(&contacts), Point3::origin(), &opts).unwrap());
 }
 
-/// epsilon_l1 only, by the inner-polytope refinement (no full hull, no volume), 13 contacts,
-/// 8-edge cones.
+/// epsilon_l1 only (no full hull, no volume): the nearest-facet search, split into direction
+/// cells searched in parallel when `split` (automatic: 2 cells on this 2-core machine),
+/// else one search on one thread.
+fn epsilon_only(split: bool) -> QualityOptions {
+    QualityOptions {
+        compute_linf: false,
+        compute_volume: false,
+        epsilon_split: if split { None } else { Some(0) },
+        ..Default::default()
+    }
+}
+
+/// Times `set` grasp by grasp; divan reports the time per grasp as items.
+fn bench_set(bencher: Bencher, set: &[Vec<Contact>], opts: &QualityOptions) {
+    bencher
+        .counter(divan::counter::ItemsCount::new(set.len()))
+        .bench(|| {
+            for contacts in set {
+                black_box(grasp_quality(black_box(contacts), Point3::origin(), opts).unwrap());
+            }
+        });
+}
+
+/// epsilon_l1 only, the well-spread lattice (worst case), 13 contacts, 8-edge cones, split.
 #[divan::bench(args = [0, 1, 2])]
 fn epsilon_l1_fast_13_contacts(bencher: Bencher, model: usize) {
     let contacts = spread(13, models()[model].1);
-    let opts = QualityOptions {
-        compute_linf: false,
-        compute_volume: false,
-        ..Default::default()
-    };
+    let opts = epsilon_only(true);
+    bencher.bench(|| grasp_quality(black_box(&contacts), Point3::origin(), &opts).unwrap());
+}
+
+/// As [`epsilon_l1_fast_13_contacts`], one search on one thread.
+#[divan::bench(args = [0, 1, 2])]
+fn epsilon_l1_fast_unsplit_13_contacts(bencher: Bencher, model: usize) {
+    let contacts = spread(13, models()[model].1);
+    let opts = epsilon_only(false);
     bencher.bench(|| grasp_quality(black_box(&contacts), Point3::origin(), &opts).unwrap());
 }
 
 /// epsilon_l1 only, 16 random grasps of 13 contacts anywhere on a 61 mm citrus, 8-edge cones
-/// (point, soft, patch); the reported time is per grasp (items).
+/// (point, soft, patch), split; per grasp.
 #[divan::bench(args = [0, 1, 2])]
 fn epsilon_l1_fast_13_random_contacts(bencher: Bencher, model: usize) {
     let set = random_set(13, std::f64::consts::PI, models()[model].1);
-    let opts = QualityOptions {
-        compute_linf: false,
-        compute_volume: false,
-        ..Default::default()
-    };
-    bencher
-        .counter(divan::counter::ItemsCount::new(SET))
-        .bench(|| {
-            for contacts in &set {
-                black_box(grasp_quality(black_box(contacts), Point3::origin(), &opts).unwrap());
-            }
-        });
+    bench_set(bencher, &set, &epsilon_only(true));
+}
+
+/// As [`epsilon_l1_fast_13_random_contacts`], one search on one thread.
+#[divan::bench(args = [0, 1, 2])]
+fn epsilon_l1_fast_unsplit_13_random_contacts(bencher: Bencher, model: usize) {
+    let set = random_set(13, std::f64::consts::PI, models()[model].1);
+    bench_set(bencher, &set, &epsilon_only(false));
 }
 
 /// epsilon_l1 only, 16 enveloping grasps of 13 contacts within 120 degrees of the palm
-/// direction on a 61 mm citrus, 8-edge cones; per grasp.
+/// direction on a 61 mm citrus, 8-edge cones, split; per grasp.
 #[divan::bench(args = [0, 1, 2])]
 fn epsilon_l1_fast_13_enveloping_contacts(bencher: Bencher, model: usize) {
     let set = random_set(13, 120f64.to_radians(), models()[model].1);
-    let opts = QualityOptions {
-        compute_linf: false,
-        compute_volume: false,
-        ..Default::default()
-    };
-    bencher
-        .counter(divan::counter::ItemsCount::new(SET))
-        .bench(|| {
-            for contacts in &set {
-                black_box(grasp_quality(black_box(contacts), Point3::origin(), &opts).unwrap());
-            }
-        });
+    bench_set(bencher, &set, &epsilon_only(true));
 }
 
 /// Both epsilons (L1 and exact L-infinity), 13 contacts, 8-edge cones.

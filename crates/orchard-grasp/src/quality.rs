@@ -94,7 +94,9 @@ use thiserror::Error;
 use crate::cones::DEFAULT_EDGES;
 use crate::error::GraspError;
 use crate::grasp_matrix::{full_contact_map, validate_contact};
-use crate::hull::{insert_beyond, nearest_facet, ConvexHull, HullError, HullOptions};
+use crate::hull::{
+    insert_beyond, nearest_facet, nearest_facet_split, ConvexHull, HullError, HullOptions,
+};
 
 /// Settings for [`grasp_quality`] (deserialisable with every field optional).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -117,8 +119,29 @@ pub struct QualityOptions {
     /// Support points added per refinement round, from the nearest unconfirmed facets
     /// (default 8).
     pub linf_points_per_round: usize,
+    /// Split of the epsilon search when neither the volume nor the L-infinity epsilon is
+    /// wanted: the sphere of wrench directions is cut along `k` axes into `2^k` cells searched
+    /// in parallel ([`crate::hull::nearest_facet_split`]; exact, about the same total work).
+    /// `None` (default): automatic, `k = floor(log2(threads))` capped at 2 for the rayon
+    /// threads available, and 0 (no split) on one thread or when already running inside a
+    /// rayon worker (a parallel batch of grasps gains nothing from splitting each one).
+    pub epsilon_split: Option<usize>,
     /// Hull tolerance settings.
     pub hull: HullOptions,
+}
+
+impl QualityOptions {
+    /// The `k` the epsilon search uses ([`QualityOptions::epsilon_split`]).
+    pub fn effective_epsilon_split(&self) -> usize {
+        self.epsilon_split.unwrap_or_else(|| {
+            let threads = rayon::current_num_threads();
+            if rayon::current_thread_index().is_some() || threads < 2 {
+                0
+            } else {
+                (usize::BITS - 1 - threads.leading_zeros()).min(2) as usize
+            }
+        })
+    }
 }
 
 impl Default for QualityOptions {
@@ -130,6 +153,7 @@ impl Default for QualityOptions {
             compute_volume: true,
             linf_max_rounds: 500,
             linf_points_per_round: 8,
+            epsilon_split: None,
             hull: HullOptions::default(),
         }
     }
@@ -236,8 +260,10 @@ pub struct QualityReport {
     /// ([`crate::hull::nearest_facet`], beyond its initial simplex; 0 when `epsilon_l1` came
     /// from the full hull, i.e. with [`QualityOptions::compute_volume`]).
     pub l1_apexes: usize,
-    /// Simplicial facets of that partial L1 hull (0 when not used).
+    /// Simplicial facets of that partial L1 hull (0 when not used; summed over the cells).
     pub l1_inner_facets: usize,
+    /// Direction cells of the epsilon search (1 unless split; 0 when the full hull gave it).
+    pub l1_cells: usize,
     /// Epsilon of the L-infinity wrench space (N per N of largest normal force): exact when
     /// `linf_exact`, else a proven lower bound. `NaN` when not computed.
     pub epsilon_linf: f64,
@@ -417,6 +443,7 @@ pub fn quality_of_wrenches(
         epsilon_l1: 0.0,
         l1_apexes: 0,
         l1_inner_facets: 0,
+        l1_cells: 0,
         epsilon_linf: if options.compute_linf { 0.0 } else { nan },
         epsilon_linf_upper: if options.compute_linf { 0.0 } else { nan },
         linf_exact: options.compute_linf,
@@ -442,6 +469,23 @@ pub fn quality_of_wrenches(
         report.hull_vertices = full.vertices().len();
         let (_, eps1) = full.min_offset_facet();
         (eps1, full.tolerance(), full)
+    } else if !options.compute_linf && options.effective_epsilon_split() > 0 {
+        let split = options.effective_epsilon_split();
+        let nearest = match nearest_facet_split(&prim.wrenches, &options.hull, split) {
+            Ok(r) => r,
+            Err(HullError::Degenerate { rank }) => return Ok(degenerate(report, rank)),
+            Err(e) => return Err(QualityError::Hull(e)),
+        };
+        report.l1_apexes = nearest.apexes;
+        report.l1_inner_facets = nearest.facets;
+        report.l1_cells = nearest.cells;
+        report.epsilon_l1 = nearest.offset;
+        report.status = if nearest.offset <= nearest.tolerance {
+            QualityStatus::NotForceClosure
+        } else {
+            QualityStatus::ForceClosure
+        };
+        return Ok(report);
     } else {
         let (nearest, inner) = match nearest_facet(&prim.wrenches, &options.hull) {
             Ok(r) => r,
@@ -450,6 +494,7 @@ pub fn quality_of_wrenches(
         };
         report.l1_apexes = nearest.apexes;
         report.l1_inner_facets = nearest.facets;
+        report.l1_cells = nearest.cells;
         let tol = nearest.tolerance;
         // A separating hyperplane has offset <= tol, so the test below classifies it.
         (nearest.offset, tol, inner)

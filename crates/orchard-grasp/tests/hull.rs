@@ -2,7 +2,7 @@
 //! permutation invariance, containment, adjacency consistency, degeneracy detection, and the
 //! nearest-facet search against the full hull.
 
-use orchard_grasp::hull::{nearest_facet, ConvexHull, HullError, HullOptions};
+use orchard_grasp::hull::{nearest_facet, nearest_facet_split, ConvexHull, HullError, HullOptions};
 use proptest::prelude::*;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -470,6 +470,63 @@ fn nearest_facet_matches_the_full_hull_in_2_to_6_d() {
 
 /// Symmetric polytopes (cross-polytope and cube, every facet at the same offset, many ties):
 /// the analytic inradius.
+/// The split search (far points shadowing all but one cell of directions, cells in parallel)
+/// against the full hull: same least offset when the origin is inside, separation when it is
+/// not, a returned plane with every point on its inner side, for 2 to 8 cells.
+#[test]
+fn split_nearest_facet_matches_the_full_hull_in_2_to_6_d() {
+    let mut rng = ChaCha8Rng::seed_from_u64(43);
+    let (mut inside, mut outside) = (0, 0);
+    for d in 2..=6 {
+        for case in 0..24 {
+            let n = rng.random_range(d + 2..d + 50);
+            let raw = random_points(&mut rng, n, d);
+            let t: Pt = (0..d).map(|_| rng.random_range(-0.6..0.6)).collect();
+            let pts = shifted(&raw, &t);
+            let full = ConvexHull::new(&pts).unwrap();
+            let exact = full.min_offset_facet().1;
+            let tol = full.tolerance();
+            for k in 1..=3 {
+                let near = nearest_facet_split(&pts, &HullOptions::default(), k).unwrap();
+                let what = format!("d {d} case {case} k {k}");
+                assert_eq!(near.cells, 1 << k.min(d), "{what}");
+                for p in &pts {
+                    let e: f64 = near.normal.iter().zip(p).map(|(a, b)| a * b).sum::<f64>();
+                    assert!(e <= near.offset + 1e-9, "{what}: point beyond the plane");
+                }
+                if exact > tol {
+                    assert!(!near.separating, "{what}");
+                    assert!(
+                        (near.offset - exact).abs() <= 1e-9 * exact.abs().max(1e-3),
+                        "{what}: {} vs {exact}",
+                        near.offset
+                    );
+                } else {
+                    assert!(near.separating || near.offset <= near.tolerance, "{what}");
+                    assert!(near.offset <= near.tolerance, "{what}");
+                }
+            }
+            if exact > tol {
+                inside += 1;
+            } else {
+                outside += 1;
+            }
+        }
+    }
+    assert!(
+        inside > 15 && outside > 15,
+        "{inside} inside, {outside} outside"
+    );
+    // Degenerate sets stay degenerate (the far points must not hide it).
+    let flat: Vec<Pt> = (0..20)
+        .map(|i| vec![i as f64 * 0.1, (i as f64 * 0.37).sin(), 0.0])
+        .collect();
+    assert!(matches!(
+        nearest_facet_split(&flat, &HullOptions::default(), 1),
+        Err(HullError::Degenerate { rank: 2 })
+    ));
+}
+
 #[test]
 fn nearest_facet_of_symmetric_polytopes_is_exact() {
     for d in 2..=6 {

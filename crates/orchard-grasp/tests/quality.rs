@@ -526,10 +526,10 @@ fn random_grasp(rng: &mut ChaCha8Rng, n: usize, cap: bool) -> Vec<Contact> {
         .collect()
 }
 
-/// The fast path (`compute_volume = false`: nearest-facet search) against the full hull, on
-/// seeded random grasps of 2 to 13 contacts with mixed models: same status always, same
-/// epsilon_l1 (1e-9 relative) and L-infinity epsilon under force closure, epsilon_l1 <= 0 (to
-/// the tolerance) otherwise.
+/// The fast path (`compute_volume = false`: nearest-facet search, unsplit and split into 2 and
+/// 4 direction cells) against the full hull, on seeded random grasps of 2 to 13 contacts with
+/// mixed models: same status always, same epsilon_l1 (1e-9 relative) under force closure,
+/// epsilon_l1 <= 0 (to the tolerance) otherwise.
 #[test]
 fn fast_epsilon_equals_full_hull_epsilon_on_random_grasps() {
     let mut rng = ChaCha8Rng::seed_from_u64(2024);
@@ -537,43 +537,50 @@ fn fast_epsilon_equals_full_hull_epsilon_on_random_grasps() {
         compute_linf: false,
         ..Default::default()
     };
-    let fast_opts = QualityOptions {
-        compute_volume: false,
-        ..full_opts
-    };
     let (mut closure, mut open) = (0, 0);
     for case in 0..60 {
         let n = rng.random_range(2..14);
         let contacts = random_grasp(&mut rng, n, case % 3 == 2);
         let full = grasp_quality(&contacts, Point3::origin(), &full_opts).unwrap();
-        let fast = grasp_quality(&contacts, Point3::origin(), &fast_opts).unwrap();
-        assert_eq!(fast.status, full.status, "case {case}");
-        assert!(
-            fast.volume_l1.is_nan() == !matches!(fast.status, QualityStatus::Degenerate { .. })
-        );
-        match full.status {
-            QualityStatus::ForceClosure => {
-                closure += 1;
-                assert!(
-                    close(fast.epsilon_l1, full.epsilon_l1, 1e-9),
-                    "case {case}: {} vs {}",
-                    fast.epsilon_l1,
-                    full.epsilon_l1
-                );
-                assert!(fast.l1_inner_facets > 0);
+        for split in 0..3 {
+            let fast_opts = QualityOptions {
+                compute_volume: false,
+                epsilon_split: Some(split),
+                ..full_opts
+            };
+            let fast = grasp_quality(&contacts, Point3::origin(), &fast_opts).unwrap();
+            let case = format!("{case} split {split}");
+            if !matches!(full.status, QualityStatus::Degenerate { .. }) {
+                assert_eq!(fast.l1_cells, 1 << split, "case {case}");
             }
-            QualityStatus::NotForceClosure => {
-                open += 1;
-                assert!(fast.epsilon_l1 <= 1e-9, "case {case}: {}", fast.epsilon_l1);
-                assert!(full.epsilon_l1 <= 1e-9);
-            }
-            QualityStatus::Degenerate { .. } => {
-                assert_eq!(fast.epsilon_l1, 0.0);
+            assert_eq!(fast.status, full.status, "case {case}");
+            assert!(
+                fast.volume_l1.is_nan() == !matches!(fast.status, QualityStatus::Degenerate { .. })
+            );
+            match full.status {
+                QualityStatus::ForceClosure => {
+                    closure += 1;
+                    assert!(
+                        close(fast.epsilon_l1, full.epsilon_l1, 1e-9),
+                        "case {case}: {} vs {}",
+                        fast.epsilon_l1,
+                        full.epsilon_l1
+                    );
+                    assert!(fast.l1_inner_facets > 0);
+                }
+                QualityStatus::NotForceClosure => {
+                    open += 1;
+                    assert!(fast.epsilon_l1 <= 1e-9, "case {case}: {}", fast.epsilon_l1);
+                    assert!(full.epsilon_l1 <= 1e-9);
+                }
+                QualityStatus::Degenerate { .. } => {
+                    assert_eq!(fast.epsilon_l1, 0.0);
+                }
             }
         }
     }
     assert!(
-        closure >= 10 && open >= 10,
+        closure >= 30 && open >= 30,
         "{closure} closure, {open} open"
     );
 }

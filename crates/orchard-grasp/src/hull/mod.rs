@@ -43,7 +43,7 @@ use thiserror::Error;
 
 pub use linalg::MAX_DIM;
 pub use measure::Hyperplane;
-pub use nearest::{nearest_facet, NearestFacet};
+pub use nearest::{nearest_facet, nearest_facet_split, NearestFacet};
 pub(crate) use quickhull::insert_beyond;
 
 /// Settings for hull construction.

@@ -29,9 +29,14 @@
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
+use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
+
+use rayon::prelude::*;
 
 use super::arena::Arena;
-use super::quickhull::simplex_hull;
+use super::quickhull::{
+    gather, initial_simplex, simplex_hull, simplex_hull_with_tolerance, tolerance_of,
+};
 use super::{ConvexHull, HullError, HullOptions};
 
 /// Result of [`nearest_facet`].
@@ -48,10 +53,12 @@ pub struct NearestFacet {
     /// Whether the origin is not strictly inside the hull (a supporting hyperplane with offset
     /// `<= tolerance` was found).
     pub separating: bool,
-    /// Simplicial facets of the partial hull when the search stopped.
+    /// Simplicial facets of the partial hull when the search stopped (summed over the cells).
     pub facets: usize,
-    /// Points inserted as apexes (beyond the initial simplex).
+    /// Points inserted as apexes (beyond the initial simplex), summed over the cells.
     pub apexes: usize,
+    /// Direction cells searched ([`nearest_facet_split`]; 1 for [`nearest_facet`]).
+    pub cells: usize,
     /// The absolute tolerance used (the full hull's).
     pub tolerance: f64,
 }
@@ -82,16 +89,16 @@ pub fn nearest_facet<P: AsRef<[f64]>>(
 ) -> Result<(NearestFacet, ConvexHull), HullError> {
     let (mut hull, mut arena, candidates) = simplex_hull(points, options)?;
     let out = match hull.dim {
-        2 => nearest_d::<2>(&hull, &mut arena, &candidates),
-        3 => nearest_d::<3>(&hull, &mut arena, &candidates),
-        4 => nearest_d::<4>(&hull, &mut arena, &candidates),
-        5 => nearest_d::<5>(&hull, &mut arena, &candidates),
-        6 => nearest_d::<6>(&hull, &mut arena, &candidates),
-        7 => nearest_d::<7>(&hull, &mut arena, &candidates),
-        _ => nearest_d::<8>(&hull, &mut arena, &candidates),
+        2 => nearest_d::<2>(&hull, &mut arena, &candidates, None),
+        3 => nearest_d::<3>(&hull, &mut arena, &candidates, None),
+        4 => nearest_d::<4>(&hull, &mut arena, &candidates, None),
+        5 => nearest_d::<5>(&hull, &mut arena, &candidates, None),
+        6 => nearest_d::<6>(&hull, &mut arena, &candidates, None),
+        7 => nearest_d::<7>(&hull, &mut arena, &candidates, None),
+        _ => nearest_d::<8>(&hull, &mut arena, &candidates, None),
     };
     match out {
-        Ok(mut report) => {
+        Ok((mut report, _)) => {
             for list in arena.outside.iter_mut() {
                 list.clear();
             }
@@ -104,6 +111,130 @@ pub fn nearest_facet<P: AsRef<[f64]>>(
             Err(e)
         }
     }
+}
+
+/// [`nearest_facet`] with the unit sphere of directions split into `2^k` cells searched in
+/// parallel (rayon), without the partial hull. Same result (offset, separation and, for the
+/// minimising cell, the facet normal) up to the tolerance.
+///
+/// Why it is exact: pick `k` coordinate axes `a_j` and signs `s_j`, and add to the points the
+/// far points `-s_j M e_{a_j}` (`M > 0`). The augmented hull contains the original one, so its
+/// least facet offset is at least `eps(W)`; and the nearest facet of `W`, with normal `u*`,
+/// stays a facet of every augmented hull whose signs satisfy `s_j u*_{a_j} >= 0`, since each far
+/// point is then beneath it (`-s_j M u*_{a_j} <= 0 < b*`). Hence `eps(W)` is the least of the
+/// cells' results. Likewise a hyperplane with `W` on its inner side and offset `<= 0` does so
+/// for the cell containing its normal, so separation is found too. Each cell only refines the
+/// facets in its part of the sphere (the far points push the rest away), so the cells' work
+/// adds up to about that of one search and the wall-clock time drops with the cores. `M` is 8
+/// times the largest point norm (measured: 1.5 to 4 times leave more of the shadowed half to
+/// refine, 32 times starts to cost again) and the axes are those along which the points extend
+/// least (there a far point shadows most). The cells keep the original points' tolerance, and
+/// share their best upper bound so that a cell which cannot hold the answer stops early.
+///
+/// `k = 0` runs [`nearest_facet`]; `k` is capped at the dimension. Same input errors as
+/// [`nearest_facet`] (a degenerate point set is reported as such, not hidden by the far points).
+pub fn nearest_facet_split<P: AsRef<[f64]>>(
+    points: &[P],
+    options: &HullOptions,
+    k: usize,
+) -> Result<NearestFacet, HullError> {
+    let mut flat = Vec::new();
+    let d = gather(points, None, 0, &mut flat)?;
+    let k = k.min(d);
+    if k == 0 {
+        return nearest_facet(points, options).map(|(r, _)| r);
+    }
+    // The original points' tolerance (the far points must not coarsen it), and their rank.
+    let tol = tolerance_of(d, &flat, options.relative_tolerance);
+    initial_simplex(d, &flat, tol)?;
+    let mut extent: Vec<(f64, usize)> = (0..d)
+        .map(|a| {
+            let e = flat.chunks_exact(d).map(|p| p[a].abs()).fold(0.0, f64::max);
+            (e, a)
+        })
+        .collect();
+    extent.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    let axes: Vec<usize> = extent[..k].iter().map(|&(_, a)| a).collect();
+    let radius = flat
+        .chunks_exact(d)
+        .map(|p| p.iter().map(|x| x * x).sum::<f64>().sqrt())
+        .fold(0.0, f64::max);
+    let far = 8.0 * radius;
+    let cells: Vec<Vec<f64>> = (0..1usize << k)
+        .map(|signs| {
+            let mut pts = flat.clone();
+            for (j, &a) in axes.iter().enumerate() {
+                let mut p = vec![0.0; d];
+                p[a] = if signs >> j & 1 == 1 { -far } else { far };
+                pts.extend_from_slice(&p);
+            }
+            pts
+        })
+        .collect();
+    // The cells share their best upper bound (a support value, so an upper bound of eps(W)):
+    // a cell whose inner polytope is already farther is dropped early.
+    let shared = AtomicU64::new(f64::INFINITY.to_bits());
+    let results: Vec<(NearestFacet, bool)> = cells
+        .par_iter()
+        .map(|pts| {
+            let rows: Vec<&[f64]> = pts.chunks_exact(d).collect();
+            nearest_cell(&rows, options, tol, &shared)
+        })
+        .collect::<Result<_, _>>()?;
+    let (facets, apexes) = results
+        .iter()
+        .fold((0, 0), |(f, a), (r, _)| (f + r.facets, a + r.apexes));
+    let tolerance = results.iter().map(|(r, _)| r.tolerance).fold(0.0, f64::max);
+    // Dropped cells only carry lower bounds above the answer; keep them only if, by
+    // round-off, every cell was dropped.
+    let any_kept = results.iter().any(|(_, dropped)| !dropped);
+    let results: Vec<NearestFacet> = results
+        .into_iter()
+        .filter(|(_, dropped)| !dropped || !any_kept)
+        .map(|(r, _)| r)
+        .collect();
+    // A separating cell decides; otherwise the least exact offset.
+    let best = results
+        .into_iter()
+        .min_by(|x, y| {
+            y.separating
+                .cmp(&x.separating)
+                .then(x.offset.total_cmp(&y.offset))
+        })
+        .ok_or(HullError::Empty)?;
+    Ok(NearestFacet {
+        facets,
+        apexes,
+        cells: 1 << k,
+        tolerance,
+        ..best
+    })
+}
+
+/// One cell of [`nearest_facet_split`]: the search on an augmented point set with a shared
+/// upper bound; `true` when the cell was dropped (its result is then only a lower bound).
+fn nearest_cell(
+    rows: &[&[f64]],
+    options: &HullOptions,
+    tol: f64,
+    shared: &AtomicU64,
+) -> Result<(NearestFacet, bool), HullError> {
+    let (hull, mut arena, candidates) = simplex_hull_with_tolerance(rows, options, Some(tol))?;
+    let out = match hull.dim {
+        2 => nearest_d::<2>(&hull, &mut arena, &candidates, Some(shared)),
+        3 => nearest_d::<3>(&hull, &mut arena, &candidates, Some(shared)),
+        4 => nearest_d::<4>(&hull, &mut arena, &candidates, Some(shared)),
+        5 => nearest_d::<5>(&hull, &mut arena, &candidates, Some(shared)),
+        6 => nearest_d::<6>(&hull, &mut arena, &candidates, Some(shared)),
+        7 => nearest_d::<7>(&hull, &mut arena, &candidates, Some(shared)),
+        _ => nearest_d::<8>(&hull, &mut arena, &candidates, Some(shared)),
+    };
+    let alive = arena.alive_count();
+    arena.release();
+    out.map(|(mut r, dropped)| {
+        r.facets = alive;
+        (r, dropped)
+    })
 }
 
 /// Support value `max_x u . x` over the points (flat, `D` per point), and a maximising point.
@@ -123,12 +254,15 @@ fn support_d<const D: usize>(pts: &[f64], u: &[f64]) -> (f64, usize) {
 }
 
 /// The search of [`nearest_facet`] on the working store (`facets` of the report is filled in
-/// by the caller).
+/// by the caller). With `shared` (an upper bound of the answer over all cells, as `f64` bits,
+/// lowered by every cell), facets beyond it are not refined and the search stops, returning
+/// `true` (dropped) with a lower bound, once its nearest facet lies beyond it.
 fn nearest_d<const D: usize>(
     hull: &ConvexHull,
     arena: &mut Arena,
     candidates: &[u32],
-) -> Result<NearestFacet, HullError> {
+    shared: Option<&AtomicU64>,
+) -> Result<(NearestFacet, bool), HullError> {
     let pts = &hull.points;
     let interior = &hull.interior;
     let tol = hull.tolerance;
@@ -136,13 +270,31 @@ fn nearest_d<const D: usize>(
     let mut upper = f64::INFINITY;
     let mut upper_normal = vec![0.0; D];
     let mut apexes = 0;
-    let report = |offset: f64, normal: Vec<f64>, separating: bool, apexes: usize| NearestFacet {
-        offset,
-        normal,
-        separating,
-        facets: 0,
-        apexes,
-        tolerance: tol,
+    let report = |offset: f64, normal: Vec<f64>, separating: bool, apexes: usize| {
+        Ok((
+            NearestFacet {
+                offset,
+                normal,
+                separating,
+                facets: 0,
+                apexes,
+                cells: 1,
+                tolerance: tol,
+            },
+            false,
+        ))
+    };
+    // The bound facets are refined against: this cell's, or the shared one (plus the
+    // tolerance, so that the cell holding the answer is never cut short by round-off) if lower.
+    let bound =
+        |upper: f64| shared.map_or(upper, |a| upper.min(f64::from_bits(a.load(Relaxed)) + tol));
+    // Non-negative f64s order like their bit patterns.
+    let publish = |upper: f64| {
+        if let Some(a) = shared {
+            if upper >= 0.0 {
+                a.fetch_min(upper.to_bits(), Relaxed);
+            }
+        }
     };
     // Upper bound from the 2d axis directions.
     for k in 0..D {
@@ -154,10 +306,11 @@ fn nearest_d<const D: usize>(
                 upper = h;
                 upper_normal = u;
             }
+            publish(upper);
         }
     }
     if upper <= tol {
-        return Ok(report(upper, upper_normal, true, 0));
+        return report(upper, upper_normal, true, 0);
     }
     let mut done = vec![true; n];
     for &i in candidates {
@@ -174,7 +327,7 @@ fn nearest_d<const D: usize>(
     loop {
         // Quickhull restricted to the facets with offset <= upper, nearest first.
         while let Some(Near(b, f0)) = heap.pop() {
-            if b > upper {
+            if b > bound(upper) {
                 heap.push(Near(b, f0));
                 break;
             }
@@ -190,9 +343,10 @@ fn nearest_d<const D: usize>(
             let (h, s) = support_d::<D>(pts, arena.normal(f0));
             if h < upper {
                 upper = h;
+                publish(upper);
                 upper_normal = arena.normal(f0).to_vec();
                 if upper <= tol {
-                    return Ok(report(upper, upper_normal, true, apexes));
+                    return report(upper, upper_normal, true, apexes);
                 }
             }
             // The apex: the support point (the farthest of all points beyond this facet,
@@ -235,14 +389,31 @@ fn nearest_d<const D: usize>(
         let (h, s) = support_d::<D>(pts, arena.normal(f));
         if h < upper {
             upper = h;
+            publish(upper);
             upper_normal = arena.normal(f).to_vec();
         }
         if upper <= tol {
-            return Ok(report(upper, upper_normal, true, apexes));
+            return report(upper, upper_normal, true, apexes);
         }
         if h <= b + tol || done[s] {
             // `done[s]` (a processed point beyond a facet) only happens by round-off.
-            return Ok(report(b, arena.normal(f).to_vec(), b <= tol, apexes));
+            return report(b, arena.normal(f).to_vec(), b <= tol, apexes);
+        }
+        if shared.is_some() && b > bound(upper) {
+            // Another cell has a support value below this cell's inner polytope: this cell
+            // cannot hold the answer.
+            return Ok((
+                NearestFacet {
+                    offset: b,
+                    normal: arena.normal(f).to_vec(),
+                    separating: false,
+                    facets: 0,
+                    apexes,
+                    cells: 1,
+                    tolerance: tol,
+                },
+                true,
+            ));
         }
         arena.outside[f].push(s as u32);
         heap.push(Near(b, f));

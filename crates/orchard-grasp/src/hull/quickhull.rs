@@ -5,7 +5,7 @@ use super::linalg::{dot, MAX_DIM};
 use super::{ConvexHull, HullError, HullOptions};
 
 /// Checks the points and appends them, flat, to `out`. Returns the dimension.
-fn gather<P: AsRef<[f64]>>(
+pub(super) fn gather<P: AsRef<[f64]>>(
     points: &[P],
     expected: Option<usize>,
     first_index: usize,
@@ -46,7 +46,7 @@ fn gather<P: AsRef<[f64]>>(
 }
 
 /// Absolute tolerance for a flat point cloud: `rel * largest bbox side + round-off term`.
-fn tolerance_of(dim: usize, pts: &[f64], rel: f64) -> f64 {
+pub(super) fn tolerance_of(dim: usize, pts: &[f64], rel: f64) -> f64 {
     let mut lo = [f64::INFINITY; MAX_DIM];
     let mut hi = [f64::NEG_INFINITY; MAX_DIM];
     let mut max_abs = 0.0_f64;
@@ -93,11 +93,20 @@ pub(super) fn simplex_hull<P: AsRef<[f64]>>(
     points: &[P],
     options: &HullOptions,
 ) -> Result<(ConvexHull, Box<Arena>, Vec<u32>), HullError> {
+    simplex_hull_with_tolerance(points, options, None)
+}
+
+/// [`simplex_hull`] with the absolute tolerance given instead of taken from the points.
+pub(super) fn simplex_hull_with_tolerance<P: AsRef<[f64]>>(
+    points: &[P],
+    options: &HullOptions,
+    tolerance: Option<f64>,
+) -> Result<(ConvexHull, Box<Arena>, Vec<u32>), HullError> {
     let mut flat = Vec::new();
     let d = gather(points, None, 0, &mut flat)?;
     let n = flat.len() / d;
     let rel = options.relative_tolerance;
-    let tol = tolerance_of(d, &flat, rel);
+    let tol = tolerance.unwrap_or_else(|| tolerance_of(d, &flat, rel));
     let simplex = initial_simplex(d, &flat, tol)?;
 
     let mut interior = vec![0.0; d];
@@ -209,7 +218,7 @@ pub(crate) fn insert_beyond<P: AsRef<[f64]>>(
 
 /// d+1 affinely independent points, greedily far apart: the extremes of the widest axis, then
 /// repeatedly the point farthest from the affine hull of those chosen (Gram-Schmidt residual).
-fn initial_simplex(d: usize, pts: &[f64], tol: f64) -> Result<Vec<usize>, HullError> {
+pub(super) fn initial_simplex(d: usize, pts: &[f64], tol: f64) -> Result<Vec<usize>, HullError> {
     let n = pts.len() / d;
     let p = |i: usize| &pts[i * d..(i + 1) * d];
     let (mut best_axis, mut best_ext, mut i0, mut i1) = (0, -1.0, 0, 0);
