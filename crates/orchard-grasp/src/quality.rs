@@ -65,6 +65,14 @@
 //! saving is modest (the inner polytope must contain the inscribed ball, which takes most
 //! primitive wrenches); the larger saving is skipping the volume.
 //!
+//! When the L-infinity epsilon is not wanted either, the search is also split
+//! ([`crate::hull::nearest_facet_split`], [`QualityOptions::epsilon_split`]): far points
+//! added along the torque axes (where the wrench space is thinnest) shadow all directions but
+//! one cell, each cell's search refines only its part of the sphere, and the cells run on
+//! separate cores; the least cell result is `epsilon_l1` exactly. On this 2-core machine
+//! that halves the time of a round wrench space (`quality` bench:
+//! `epsilon_l1_fast_13_contacts` against `epsilon_l1_fast_unsplit_13_contacts`).
+//!
 //! # Exact L-infinity epsilon without enumerating the Minkowski sum
 //!
 //! `W_inf` has up to `(k + 1)^n` candidate vertices (`9^13` for 13 contacts), so it is never
@@ -111,8 +119,9 @@ pub struct QualityOptions {
     pub compute_linf: bool,
     /// Whether to compute the L1 volume, which needs the full hull of the primitive wrenches
     /// (the epsilons do not: see the module docs). Default `true`; `false` leaves
-    /// `volume_l1 = NaN` (0 for degenerate grasps) and is faster (for 13 contacts with 8-edge
-    /// cones about 1.5x for point, 2x for soft and 10x for patch contacts; `quality` bench).
+    /// `volume_l1 = NaN` (0 for degenerate grasps) and is faster (for 13 well-spread contacts
+    /// with 8-edge cones, single-threaded, about 1.6x for point, 1.9x for soft and 8x for patch
+    /// contacts, and 2x more with [`QualityOptions::epsilon_split`]; `quality` bench).
     pub compute_volume: bool,
     /// Cap on the refinement rounds of the L-infinity epsilon (default 500).
     pub linf_max_rounds: usize,
