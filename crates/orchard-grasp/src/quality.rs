@@ -87,10 +87,10 @@
 //! facets, but when the wrench space is round (many well-spread contacts) it must push the
 //! whole boundary of `P` out to the inscribed ball, so the final `P` can be large: for 13 point
 //! contacts with 8-edge cones about 190 rounds, 1500 added points and 10^5 simplicial facets
-//! (about 1 s; see the `quality` benchmark), against about 10^4 facets for the L1 hull. Each
-//! round costs one incremental hull update (the new points are known to lie beyond their
-//! facets, so no global search) plus an `O(F)` scan for the nearest facets. The rounds are
-//! capped by
+//! (about 0.2 s; `quality` benchmark), against about 10^4 facets for the L1 hull. Each round
+//! costs one incremental hull update (the new points are known to lie beyond their facets, so
+//! no global search); the nearest facets come from a short candidate list fed by the hull's
+//! log of new facets, with a full scan only when it runs dry. The rounds are capped by
 //! [`QualityOptions::linf_max_rounds`]; if the cap is hit, the report gives the proven bracket
 //! `epsilon_linf <= epsilon(W_inf) <= epsilon_linf_upper` and `linf_exact = false`.
 
@@ -565,21 +565,45 @@ fn refine_nearest_facet(
     let mut s = [0.0; 6];
     let mut rounds = 0;
     hull.begin_updates();
-    loop {
-        let tol = hull.tolerance();
-        order.clear();
-        order.extend(
+    hull.log_new_facets();
+    // Only the nearest few facets are examined each round. They are drawn from `cand`, which
+    // holds every alive facet with offset below `cut` (and possibly dead ones, dropped when
+    // met): a full scan sets it to the `8 keep` nearest facets (all facets while there are
+    // fewer, `cut` infinite), new facets below `cut` join it from the hull's log, and it is
+    // rescanned when fewer than `keep` of its entries are still alive or it has grown past
+    // `32 keep`. So the facets examined are always exactly the nearest ones, without a scan
+    // of every facet each round.
+    let keep = (4 * per_round).max(16);
+    let mut cand: Vec<(f64, usize)> = Vec::new();
+    let mut fresh: Vec<usize> = Vec::new();
+    let rescan = |hull: &ConvexHull, cand: &mut Vec<(f64, usize)>| -> f64 {
+        cand.clear();
+        cand.extend(
             (0..hull.raw_facet_count())
                 .filter(|&f| hull.is_alive(f))
                 .map(|f| (hull.raw_offset(f), f)),
         );
-        // Only the nearest few facets are examined: select them, then sort those.
-        let keep = (4 * per_round).max(16);
-        if order.len() > keep {
-            order.select_nth_unstable_by(keep, |a, b| a.0.total_cmp(&b.0));
-            order.truncate(keep);
+        let target = 8 * keep;
+        if cand.len() <= target {
+            return f64::INFINITY;
         }
-        order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        cand.select_nth_unstable_by(target, |a, b| a.0.total_cmp(&b.0));
+        let cut = cand[target].0;
+        cand.truncate(target);
+        cut
+    };
+    let mut cut = rescan(hull, &mut cand);
+    loop {
+        let tol = hull.tolerance();
+        cand.retain(|&(b, f)| hull.is_alive(f) && hull.raw_offset(f) == b);
+        // Rescan when too few are left, or when (the hull being small at the last scan) it
+        // has grown much beyond its target size.
+        if (cand.len() < keep && cut.is_finite()) || cand.len() > 32 * keep {
+            cut = rescan(hull, &mut cand);
+        }
+        cand.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        order.clear();
+        order.extend(cand.iter().take(keep).copied());
         new_points.clear();
         beyond.clear();
         let mut nearest_confirmed = false;
@@ -617,7 +641,18 @@ fn refine_nearest_facet(
             });
         }
         insert_beyond(hull, &new_points, &beyond)?;
-        hull.compact_if_sparse();
+        if hull.compact_if_sparse() {
+            cut = rescan(hull, &mut cand);
+        } else {
+            fresh.clear();
+            hull.drain_new_facets(&mut fresh);
+            for &f in &fresh {
+                let b = hull.raw_offset(f);
+                if b < cut && hull.is_alive(f) {
+                    cand.push((b, f));
+                }
+            }
+        }
         rounds += 1;
     }
 }

@@ -45,6 +45,8 @@ pub(super) struct Arena {
     /// Outside points of each facet slot.
     pub(super) outside: Vec<Vec<u32>>,
     free: Vec<u32>,
+    /// Number of alive facets.
+    alive: usize,
     stamp: u32,
     /// Facets created since the build began.
     pub(super) created: usize,
@@ -59,6 +61,10 @@ pub(super) struct Arena {
     ridge_gen: u32,
     /// Link new facets by the ridge walk only (tests compare the two ways).
     pub(super) force_walk: bool,
+    /// When on, every facet made is also recorded in `log` (for callers that keep their own
+    /// index of the facets between insertions).
+    pub(super) logging: bool,
+    pub(super) log: Vec<u32>,
 }
 
 /// A ridge shared by two new facets of a step: `key` packs its vertices other than the apex,
@@ -88,10 +94,13 @@ impl Arena {
         let mut a = POOL.with(|p| p.borrow_mut().take()).unwrap_or_default();
         a.dim = dim;
         a.force_walk = false;
+        a.logging = false;
+        a.log.clear();
         a.int.clear();
         a.real.clear();
         a.outside.iter_mut().for_each(Vec::clear);
         a.free.clear();
+        a.alive = 0;
         a.stamp = 0;
         a.created = 0;
         a.visible.clear();
@@ -275,6 +284,7 @@ impl Arena {
             }
         }
         self.created += 1;
+        self.alive += 1;
         let (si, sr) = (int_stride(D), real_stride(D));
         let id = match self.free.pop() {
             Some(id) => id as usize,
@@ -297,6 +307,9 @@ impl Arena {
         rr[..D].copy_from_slice(&normal);
         rr[D] = offset;
         rr[D + 1] = 0.0;
+        if self.logging {
+            self.log.push(id as u32);
+        }
         // Killed facets' lists were drained and `take` clears the pooled ones.
         debug_assert!(self.outside[id].is_empty());
         id as u32
@@ -307,6 +320,7 @@ impl Arena {
     pub(super) fn push_raw(&mut self, verts: &[u32], neigh: &[u32], normal: &[f64], offset: f64) {
         let d = self.dim;
         let id = self.slots();
+        self.alive += 1;
         self.int.extend_from_slice(verts);
         self.int.extend_from_slice(neigh);
         self.int.extend(std::iter::repeat_n(NONE, d));
@@ -324,6 +338,7 @@ impl Arena {
     pub(super) fn kill(&mut self, f: usize, skip: impl Fn(u32) -> bool) {
         let d = self.dim;
         self.int[f * int_stride(d) + 3 * d + 1] = 0;
+        self.alive -= 1;
         let list = &mut self.outside[f];
         self.orphans.extend(list.drain(..).filter(|&i| !skip(i)));
         self.free.push(f as u32);
@@ -684,7 +699,11 @@ impl Arena {
 
     /// The number of alive facets.
     pub(super) fn alive_count(&self) -> usize {
-        (0..self.slots()).filter(|&f| self.alive(f)).count()
+        debug_assert_eq!(
+            self.alive,
+            (0..self.slots()).filter(|&f| self.alive(f)).count()
+        );
+        self.alive
     }
 
     /// Compacts the store in place: alive facets keep their order and get indices

@@ -38,6 +38,8 @@ mod measure;
 mod nearest;
 mod quickhull;
 
+use std::cmp::Ordering;
+
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -239,5 +241,20 @@ impl ConvexHull {
             }
         }
         best
+    }
+}
+
+/// Max-heap entry `(offset, facet)` ordered so that the least offset comes first.
+#[derive(Clone, Copy, PartialEq)]
+pub(crate) struct NearFacet(pub(crate) f64, pub(crate) usize);
+impl Eq for NearFacet {}
+impl PartialOrd for NearFacet {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for NearFacet {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
     }
 }

@@ -27,7 +27,6 @@
 //! large when many points lie far from the origin relative to `eps(W)` (13 patch contacts:
 //! about 110 of 520 points, 20 % of the facets) and when the origin is outside (early exit).
 
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
 
@@ -37,6 +36,7 @@ use super::arena::Arena;
 use super::quickhull::{
     gather, initial_simplex, simplex_hull, simplex_hull_with_tolerance, tolerance_of,
 };
+use super::NearFacet;
 use super::{ConvexHull, HullError, HullOptions};
 
 /// Result of [`nearest_facet`].
@@ -61,21 +61,6 @@ pub struct NearestFacet {
     pub cells: usize,
     /// The absolute tolerance used (the full hull's).
     pub tolerance: f64,
-}
-
-/// Heap entry ordered by increasing offset.
-#[derive(Clone, Copy, PartialEq)]
-struct Near(f64, usize);
-impl Eq for Near {}
-impl PartialOrd for Near {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Near {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
-    }
 }
 
 /// The least facet offset of the hull of `points` (module docs), computed without refining
@@ -318,17 +303,17 @@ fn nearest_d<const D: usize>(
     }
     let simplex_facets: Vec<u32> = (0..=D as u32).collect();
     arena.assign_outside(pts, tol, candidates, &simplex_facets);
-    let mut heap: BinaryHeap<Near> = simplex_facets
+    let mut heap: BinaryHeap<NearFacet> = simplex_facets
         .iter()
         .map(|&f| f as usize)
         .filter(|&f| !arena.outside[f].is_empty())
-        .map(|f| Near(arena.offset(f), f))
+        .map(|f| NearFacet(arena.offset(f), f))
         .collect();
     loop {
         // Quickhull restricted to the facets with offset <= upper, nearest first.
-        while let Some(Near(b, f0)) = heap.pop() {
+        while let Some(NearFacet(b, f0)) = heap.pop() {
             if b > bound(upper) {
-                heap.push(Near(b, f0));
+                heap.push(NearFacet(b, f0));
                 break;
             }
             if !arena.alive(f0) || arena.offset(f0) != b {
@@ -374,7 +359,7 @@ fn nearest_d<const D: usize>(
             for &(nf, _, _) in &arena.new_facets {
                 let nf = nf as usize;
                 if !arena.outside[nf].is_empty() && arena.offset(nf) <= upper {
-                    heap.push(Near(arena.offset(nf), nf));
+                    heap.push(NearFacet(arena.offset(nf), nf));
                 }
             }
         }
@@ -416,6 +401,6 @@ fn nearest_d<const D: usize>(
             ));
         }
         arena.outside[f].push(s as u32);
-        heap.push(Near(b, f));
+        heap.push(NearFacet(b, f));
     }
 }

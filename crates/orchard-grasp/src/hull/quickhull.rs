@@ -403,12 +403,32 @@ impl ConvexHull {
     }
 
     /// Compacts the working store when more than half of its slots are dead (amortised
-    /// `O(1)` per facet); raw indices change.
-    pub(crate) fn compact_if_sparse(&mut self) {
+    /// `O(1)` per facet); raw indices change, and then `true` is returned (the facet log is
+    /// cleared too).
+    pub(crate) fn compact_if_sparse(&mut self) -> bool {
         if let Some(a) = self.arena.as_mut() {
             if 2 * a.alive_count() < a.slots() {
                 a.compact_in_place();
+                a.log.clear();
+                return true;
             }
+        }
+        false
+    }
+
+    /// Records the raw index of every facet made from now until [`Self::finish`] (between
+    /// [`Self::begin_updates`] and [`Self::finish`]).
+    pub(crate) fn log_new_facets(&mut self) {
+        if let Some(a) = self.arena.as_mut() {
+            a.logging = true;
+            a.log.clear();
+        }
+    }
+
+    /// Moves the logged facet indices (possibly dead by now) to `out`.
+    pub(crate) fn drain_new_facets(&mut self, out: &mut Vec<usize>) {
+        if let Some(a) = self.arena.as_mut() {
+            out.extend(a.log.drain(..).map(|f| f as usize));
         }
     }
 
