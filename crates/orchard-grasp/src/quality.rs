@@ -102,6 +102,10 @@ use thiserror::Error;
 use crate::cones::DEFAULT_EDGES;
 use crate::error::GraspError;
 use crate::grasp_matrix::{full_contact_map, validate_contact};
+use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
+
+use rayon::prelude::*;
+
 use crate::hull::{
     insert_beyond, nearest_facet, nearest_facet_split, ConvexHull, HullError, HullOptions,
 };
@@ -128,9 +132,11 @@ pub struct QualityOptions {
     /// Support points added per refinement round, from the nearest unconfirmed facets
     /// (default 8).
     pub linf_points_per_round: usize,
-    /// Split of the epsilon search when neither the volume nor the L-infinity epsilon is
-    /// wanted: the sphere of wrench directions is cut along `k` axes into `2^k` cells searched
-    /// in parallel ([`crate::hull::nearest_facet_split`]; exact, about the same total work).
+    /// Split of the epsilon searches: the sphere of wrench directions is cut along `k` axes into
+    /// `2^k` cells searched in parallel ([`crate::hull::nearest_facet_split`]; exact, about the
+    /// same total work). Used by the L-infinity refinement, and by the L1 epsilon when neither
+    /// the volume nor the L-infinity epsilon is wanted (otherwise the L1 hull is needed whole
+    /// or as the L-infinity seed).
     /// `None` (default): automatic, `k = floor(log2(threads))` capped at 2 for the rayon
     /// threads available, and 0 (no split) on one thread or when already running inside a
     /// rayon worker (a parallel batch of grasps gains nothing from splitting each one).
@@ -282,9 +288,11 @@ pub struct QualityReport {
     /// Whether the L-infinity epsilon is exact: the refinement converged (the nearest facet of
     /// the inner polytope supports `W_inf`) or the bracket closed to the hull tolerance.
     pub linf_exact: bool,
-    /// Refinement rounds used by the L-infinity epsilon.
+    /// Refinement rounds used by the L-infinity epsilon (summed over the direction cells when
+    /// split, [`QualityOptions::epsilon_split`]).
     pub linf_rounds: usize,
-    /// Simplicial facets of the final inner polytope of the L-infinity wrench space.
+    /// Simplicial facets of the final inner polytope of the L-infinity wrench space (summed
+    /// over the cells when split).
     pub linf_hull_facets: usize,
     /// Volume of the L1 wrench space (N^6, in the scaled coordinates); `NaN` when not computed
     /// ([`QualityOptions::compute_volume`]), 0 for a degenerate grasp.
@@ -544,6 +552,8 @@ struct Refined {
     /// The nearest facet of the inner polytope supports the true set (or the bracket closed).
     exact: bool,
     rounds: usize,
+    /// Stopped because `lower` exceeded the shared upper bound (split search).
+    dropped: bool,
 }
 
 /// Grows the inner polytope `hull` of a convex set `S` (given by its support function
@@ -552,11 +562,15 @@ struct Refined {
 /// facets, normal `u`, offset `b`; a facet with `h_S(u) > b + tol` gets its support point
 /// inserted (up to `per_round` per round); it stops when the nearest facet has
 /// `h_S(u) <= b + tol`, or after `max_rounds`. The hull is compacted on return.
+///
+/// With `shared` (an upper bound of the answer over several cells, as `f64` bits, lowered by
+/// each), the refinement also stops, `dropped`, once `lower` exceeds it.
 fn refine_nearest_facet(
     hull: &mut ConvexHull,
     mut support: impl FnMut(&[f64; 6], &mut [f64; 6]) -> f64,
     max_rounds: usize,
     per_round: usize,
+    shared: Option<&AtomicU64>,
 ) -> Result<Refined, HullError> {
     let mut upper = f64::INFINITY;
     let mut order: Vec<(f64, usize)> = Vec::new();
@@ -612,6 +626,11 @@ fn refine_nearest_facet(
             let u = [n[0], n[1], n[2], n[3], n[4], n[5]];
             let h = support(&u, &mut s);
             upper = upper.min(h);
+            if let Some(a) = shared {
+                if upper >= 0.0 {
+                    a.fetch_min(upper.to_bits(), Relaxed);
+                }
+            }
             if h <= b + tol {
                 if rank == 0 {
                     nearest_confirmed = true;
@@ -629,7 +648,9 @@ fn refine_nearest_facet(
             }
         }
         let lower = order[0].0;
-        if nearest_confirmed || rounds >= max_rounds || new_points.is_empty() {
+        let dropped = !nearest_confirmed
+            && shared.is_some_and(|a| lower > f64::from_bits(a.load(Relaxed)) + tol);
+        if nearest_confirmed || dropped || rounds >= max_rounds || new_points.is_empty() {
             hull.finish();
             // Exact when the nearest facet supports the set, or when the proven bracket
             // [lower, upper] has closed to the tolerance.
@@ -638,6 +659,7 @@ fn refine_nearest_facet(
                 upper: upper.max(lower),
                 exact: nearest_confirmed || upper - lower <= tol,
                 rounds,
+                dropped,
             });
         }
         insert_beyond(hull, &new_points, &beyond)?;
@@ -684,18 +706,105 @@ fn epsilon_linf(
         }
     }
     hull.insert(&seeds).map_err(QualityError::Hull)?;
-    let r = refine_nearest_facet(
-        &mut hull,
-        |u, s| prim.linf_support(u, s),
-        options.linf_max_rounds,
-        options.linf_points_per_round,
-    )
-    .map_err(QualityError::Hull)?;
+    let k = options.effective_epsilon_split().min(6);
+    if k == 0 {
+        let r = refine_nearest_facet(
+            &mut hull,
+            |u, s| prim.linf_support(u, s),
+            options.linf_max_rounds,
+            options.linf_points_per_round,
+            None,
+        )
+        .map_err(QualityError::Hull)?;
+        return Ok(LinfResult {
+            lower: r.lower,
+            upper: r.upper,
+            exact: r.exact,
+            rounds: r.rounds,
+            facets: hull.num_facets(),
+        });
+    }
+    // Split into direction cells as for the L1 epsilon (`nearest_facet_split`): each cell
+    // refines `conv(W_inf + far points)`, whose support function is the larger of W_inf's and
+    // the far points'; the least cell result is epsilon(W_inf). The tolerance is fixed to that
+    // of a cloud spanning W_inf (radius at most the sum of the contacts' largest wrenches), so
+    // the far points do not coarsen it.
+    let mut extent = [0.0_f64; 6];
+    for w in &prim.wrenches {
+        for a in 0..6 {
+            extent[a] = extent[a].max(w[a].abs());
+        }
+    }
+    let mut axes: Vec<usize> = (0..6).collect();
+    axes.sort_by(|&x, &y| extent[x].total_cmp(&extent[y]).then(x.cmp(&y)));
+    axes.truncate(k);
+    let radius: f64 = (0..prim.num_contacts())
+        .map(|i| {
+            prim.contact(i)
+                .iter()
+                .map(|w| dot6(w, w).sqrt())
+                .fold(0.0, f64::max)
+        })
+        .sum();
+    let far = 8.0 * radius;
+    let tol = hull
+        .tolerance()
+        .max(options.hull.relative_tolerance * 2.0 * radius + 64.0 * 6.0 * f64::EPSILON * radius);
+    let shared = AtomicU64::new(f64::INFINITY.to_bits());
+    let cells: Vec<Vec<[f64; 6]>> = (0..1usize << k)
+        .map(|signs| {
+            axes.iter()
+                .enumerate()
+                .map(|(j, &a)| {
+                    let mut p = [0.0; 6];
+                    p[a] = if signs >> j & 1 == 1 { -far } else { far };
+                    p
+                })
+                .collect()
+        })
+        .collect();
+    let results: Vec<(Refined, usize)> = cells
+        .par_iter()
+        .map(|fars| {
+            let mut h = hull.clone();
+            h.freeze_tolerance(tol);
+            h.insert(fars)?;
+            let support = |u: &[f64; 6], s: &mut [f64; 6]| {
+                let mut best = prim.linf_support(u, s);
+                for p in fars {
+                    let e = dot6(u, p);
+                    if e > best {
+                        best = e;
+                        *s = *p;
+                    }
+                }
+                best
+            };
+            let r = refine_nearest_facet(
+                &mut h,
+                support,
+                options.linf_max_rounds,
+                options.linf_points_per_round,
+                Some(&shared),
+            )?;
+            Ok((r, h.num_facets()))
+        })
+        .collect::<Result<_, HullError>>()
+        .map_err(QualityError::Hull)?;
+    // Dropped cells only bound their own (larger) epsilon from below.
+    let any_kept = results.iter().any(|(r, _)| !r.dropped);
+    let kept = || results.iter().filter(|(r, _)| !r.dropped || !any_kept);
+    let lower = kept().map(|(r, _)| r.lower).fold(f64::INFINITY, f64::min);
+    let upper = results
+        .iter()
+        .map(|(r, _)| r.upper)
+        .fold(f64::INFINITY, f64::min)
+        .max(lower);
     Ok(LinfResult {
-        lower: r.lower,
-        upper: r.upper,
-        exact: r.exact,
-        rounds: r.rounds,
-        facets: hull.num_facets(),
+        lower,
+        upper,
+        exact: kept().all(|(r, _)| r.exact) || upper - lower <= tol,
+        rounds: results.iter().map(|(r, _)| r.rounds).sum(),
+        facets: results.iter().map(|(_, f)| f).sum(),
     })
 }

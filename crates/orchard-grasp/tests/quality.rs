@@ -685,3 +685,46 @@ fn fast_path_reports_degenerate_and_not_force_closure_grasps() {
     assert_eq!(rep.epsilon_linf, 0.0);
     assert!(rep.volume_l1.is_nan());
 }
+
+/// The L-infinity refinement split into 2 and 4 direction cells (far points shadowing the
+/// rest, cells in parallel) gives the unsplit result: same exact epsilon, or overlapping proven
+/// brackets when a refinement was capped.
+#[test]
+fn split_linf_epsilon_equals_the_unsplit_one() {
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    let mut exact_pairs = 0;
+    for case in 0..10 {
+        let n = rng.random_range(4..10);
+        let contacts = random_grasp(&mut rng, n, case % 2 == 1);
+        let with = |split| QualityOptions {
+            epsilon_split: Some(split),
+            ..Default::default()
+        };
+        let one = grasp_quality(&contacts, Point3::origin(), &with(0)).unwrap();
+        for split in [1, 2] {
+            let many = grasp_quality(&contacts, Point3::origin(), &with(split)).unwrap();
+            assert_eq!(one.status, many.status, "case {case} split {split}");
+            if one.status != QualityStatus::ForceClosure {
+                continue;
+            }
+            if one.linf_exact && many.linf_exact {
+                exact_pairs += 1;
+                assert!(
+                    close(one.epsilon_linf, many.epsilon_linf, 1e-8),
+                    "case {case} split {split}: {} vs {}",
+                    one.epsilon_linf,
+                    many.epsilon_linf
+                );
+            } else {
+                assert!(
+                    one.epsilon_linf <= many.epsilon_linf_upper + 1e-9
+                        && many.epsilon_linf <= one.epsilon_linf_upper + 1e-9,
+                    "case {case} split {split}: brackets do not overlap"
+                );
+            }
+            // The L1 results come from the same full hull either way.
+            assert_eq!(one.epsilon_l1, many.epsilon_l1);
+        }
+    }
+    assert!(exact_pairs >= 6, "{exact_pairs} exact pairs");
+}

@@ -119,6 +119,8 @@ pub struct ConvexHull {
     vertices: Vec<usize>,
     tolerance: f64,
     relative_tolerance: f64,
+    /// When set, insertions keep `tolerance` instead of raising it to the grown cloud's.
+    tolerance_frozen: bool,
 }
 
 /// A borrowed view of one facet: `normal . x <= offset` on the hull.

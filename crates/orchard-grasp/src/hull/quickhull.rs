@@ -128,6 +128,7 @@ pub(super) fn simplex_hull_with_tolerance<P: AsRef<[f64]>>(
         vertices: Vec::new(),
         tolerance: tol,
         relative_tolerance: rel,
+        tolerance_frozen: false,
     };
     let mut arena = Arena::take(d);
     // Facet j omits simplex[j]; its neighbour opposite vertex v is the facet omitting v.
@@ -162,8 +163,10 @@ fn append_points<P: AsRef<[f64]>>(hull: &mut ConvexHull, points: &[P]) -> Result
     let mut flat = Vec::new();
     gather(points, Some(hull.dim), first, &mut flat)?;
     hull.points.extend_from_slice(&flat);
-    let tol = tolerance_of(hull.dim, &hull.points, hull.relative_tolerance);
-    hull.tolerance = hull.tolerance.max(tol);
+    if !hull.tolerance_frozen {
+        let tol = tolerance_of(hull.dim, &hull.points, hull.relative_tolerance);
+        hull.tolerance = hull.tolerance.max(tol);
+    }
     Ok(first)
 }
 
@@ -366,6 +369,13 @@ impl ConvexHull {
     pub(super) fn finish_with(&mut self, arena: Box<Arena>) {
         self.export(&arena);
         arena.release();
+    }
+
+    /// Sets the absolute tolerance and keeps it through later insertions (for point sets whose
+    /// far auxiliary points must not coarsen it).
+    pub(crate) fn freeze_tolerance(&mut self, tolerance: f64) {
+        self.tolerance = tolerance;
+        self.tolerance_frozen = true;
     }
 
     /// Starts a sequence of [`insert_beyond`] calls: the working store is kept in the hull
