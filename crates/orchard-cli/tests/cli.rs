@@ -292,6 +292,28 @@ fn grasp_analyze_antipodal_soft_pinch_is_force_closure_with_least_force_weight_o
 }
 
 #[test]
+fn grasp_analyze_13_patch_power_grasp_is_closed_with_consistent_epsilons() {
+    let a = run_json(&[
+        "grasp",
+        "analyze",
+        example("citrus_power_13_patch.json").to_str().unwrap(),
+    ]);
+    assert_eq!(a["contact_count"], 13);
+    assert_eq!(a["grasp_matrix_rank"], 6);
+    assert_eq!(a["force_closure"], true);
+    assert_eq!(a["quality"]["primitive_wrenches"], 13 * 40);
+    assert_eq!(a["quality"]["linf_exact"], true);
+    // W_1 lies in W_inf, which lies in n W_1: eps_1 <= eps_inf <= 13 eps_1.
+    let e1 = a["epsilon_l1"].as_f64().unwrap();
+    let einf = a["epsilon_linf"].as_f64().unwrap();
+    assert!(
+        e1 > 0.0 && e1 <= einf + 1e-9 && einf <= 13.0 * e1 + 1e-9,
+        "{e1} {einf}"
+    );
+    check_equilibrium(&a);
+}
+
+#[test]
 fn grasp_analyze_friction_safety_factor_scales_the_least_grip_by_the_factor() {
     // With the cones at mu / 2 the weight needs twice the normal force: |W| / (mu / 2).
     let file = example("antipodal_pinch_2f.json");

@@ -138,8 +138,10 @@ pub struct QualityOptions {
     /// the volume nor the L-infinity epsilon is wanted (otherwise the L1 hull is needed whole
     /// or as the L-infinity seed).
     /// `None` (default): automatic, `k = floor(log2(threads))` capped at 2 for the rayon
-    /// threads available, and 0 (no split) on one thread or when already running inside a
-    /// rayon worker (a parallel batch of grasps gains nothing from splitting each one).
+    /// threads available, and 0 (no split) on one thread, when already running inside a
+    /// rayon worker (a parallel batch of grasps gains nothing from splitting each one) or, for
+    /// the L1 epsilon, with fewer than 40 primitive wrenches (a search that short does not
+    /// repay the threads' start-up, about 50 us here).
     pub epsilon_split: Option<usize>,
     /// Hull tolerance settings.
     pub hull: HullOptions,
@@ -173,6 +175,9 @@ impl Default for QualityOptions {
         }
     }
 }
+
+/// Fewer primitive wrenches than this: the automatic split leaves the L1 epsilon search whole.
+const MIN_SPLIT_WRENCHES: usize = 40;
 
 /// Bad input to grasp quality, or a numerical failure of the hull.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -486,7 +491,10 @@ pub fn quality_of_wrenches(
         report.hull_vertices = full.vertices().len();
         let (_, eps1) = full.min_offset_facet();
         (eps1, full.tolerance(), full)
-    } else if !options.compute_linf && options.effective_epsilon_split() > 0 {
+    } else if !options.compute_linf
+        && options.effective_epsilon_split() > 0
+        && (options.epsilon_split.is_some() || prim.wrenches.len() >= MIN_SPLIT_WRENCHES)
+    {
         let split = options.effective_epsilon_split();
         let nearest = match nearest_facet_split(&prim.wrenches, &options.hull, split) {
             Ok(r) => r,
