@@ -490,29 +490,23 @@ pub fn quality_of_wrenches(
         report.hull_facets = full.num_facets();
         report.hull_vertices = full.vertices().len();
         let (_, eps1) = full.min_offset_facet();
-        (eps1, full.tolerance(), full)
-    } else if !options.compute_linf
-        && options.effective_epsilon_split() > 0
-        && (options.epsilon_split.is_some() || prim.wrenches.len() >= MIN_SPLIT_WRENCHES)
-    {
-        let split = options.effective_epsilon_split();
-        let nearest = match nearest_facet_split(&prim.wrenches, &options.hull, split) {
-            Ok(r) => r,
-            Err(HullError::Degenerate { rank }) => return Ok(degenerate(report, rank)),
-            Err(e) => return Err(QualityError::Hull(e)),
-        };
-        report.l1_apexes = nearest.apexes;
-        report.l1_inner_facets = nearest.facets;
-        report.l1_cells = nearest.cells;
-        report.epsilon_l1 = nearest.offset;
-        report.status = if nearest.offset <= nearest.tolerance {
-            QualityStatus::NotForceClosure
-        } else {
-            QualityStatus::ForceClosure
-        };
-        return Ok(report);
+        (eps1, full.tolerance(), Some(full))
     } else {
-        let (nearest, inner) = match nearest_facet(&prim.wrenches, &options.hull) {
+        // Split into direction cells unless the partial hull must seed the L-infinity
+        // refinement (or the search is too short to repay the threads).
+        let split = if options.compute_linf
+            || (options.epsilon_split.is_none() && prim.wrenches.len() < MIN_SPLIT_WRENCHES)
+        {
+            0
+        } else {
+            options.effective_epsilon_split()
+        };
+        let found = if split > 0 {
+            nearest_facet_split(&prim.wrenches, &options.hull, split).map(|r| (r, None))
+        } else {
+            nearest_facet(&prim.wrenches, &options.hull).map(|(r, h)| (r, Some(h)))
+        };
+        let (nearest, inner) = match found {
             Ok(r) => r,
             Err(HullError::Degenerate { rank }) => return Ok(degenerate(report, rank)),
             Err(e) => return Err(QualityError::Hull(e)),
@@ -520,9 +514,8 @@ pub fn quality_of_wrenches(
         report.l1_apexes = nearest.apexes;
         report.l1_inner_facets = nearest.facets;
         report.l1_cells = nearest.cells;
-        let tol = nearest.tolerance;
         // A separating hyperplane has offset <= tol, so the test below classifies it.
-        (nearest.offset, tol, inner)
+        (nearest.offset, nearest.tolerance, inner)
     };
     report.epsilon_l1 = eps1;
     if eps1 <= tol {
@@ -530,10 +523,10 @@ pub fn quality_of_wrenches(
         return Ok(report);
     }
     report.status = QualityStatus::ForceClosure;
-    if options.compute_linf {
-        // The (full or partial) L1 hull lies inside W_1 and contains the ball of radius
-        // epsilon_l1: a polytope inside W_inf containing the origin strictly, to seed the
-        // refinement.
+    // The (full or partial) L1 hull lies inside W_1 and contains the ball of radius
+    // epsilon_l1: a polytope inside W_inf containing the origin strictly, to seed the
+    // refinement (always kept when the L-infinity epsilon is wanted).
+    if let (true, Some(start)) = (options.compute_linf, start) {
         let linf = epsilon_linf(prim, start, options)?;
         report.epsilon_linf = linf.lower;
         report.epsilon_linf_upper = linf.upper;

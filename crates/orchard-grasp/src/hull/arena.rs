@@ -622,15 +622,7 @@ impl Arena {
             if !self.alive(f0) || self.outside[f0].is_empty() {
                 continue;
             }
-            let mut apex = self.outside[f0][0] as usize;
-            let mut far = f64::NEG_INFINITY;
-            for &i in &self.outside[f0] {
-                let h = self.dist_d::<D>(pts, f0, i as usize);
-                if h > far {
-                    far = h;
-                    apex = i as usize;
-                }
-            }
+            let apex = self.farthest_outside::<D>(pts, f0);
             self.cone_apex::<D>(pts, interior, tol, f0, apex)?;
             let visible = std::mem::take(&mut self.visible);
             for &v in &visible {
@@ -645,6 +637,20 @@ impl Arena {
             }
         }
         Ok(())
+    }
+
+    /// The outside point of facet `f` farthest above it (its first one if all tie).
+    pub(super) fn farthest_outside<const D: usize>(&self, pts: &[f64], f: usize) -> usize {
+        let mut apex = self.outside[f].first().map_or(0, |&i| i as usize);
+        let mut far = f64::NEG_INFINITY;
+        for &i in &self.outside[f] {
+            let h = self.dist_d::<D>(pts, f, i as usize);
+            if h > far {
+                far = h;
+                apex = i as usize;
+            }
+        }
+        apex
     }
 
     /// Runtime-dimension [`Self::process`].

@@ -336,17 +336,11 @@ fn nearest_d<const D: usize>(
             }
             // The apex: the support point (the farthest of all points beyond this facet,
             // not only of its outside set), else the farthest outside point.
-            let mut apex = s;
-            if done[s] || arena.dist_d::<D>(pts, f0, s) <= tol {
-                let mut far = f64::NEG_INFINITY;
-                for &i in &arena.outside[f0] {
-                    let e = arena.dist_d::<D>(pts, f0, i as usize);
-                    if e > far {
-                        far = e;
-                        apex = i as usize;
-                    }
-                }
-            }
+            let apex = if done[s] || arena.dist_d::<D>(pts, f0, s) <= tol {
+                arena.farthest_outside::<D>(pts, f0)
+            } else {
+                s
+            };
             done[apex] = true;
             apexes += 1;
             arena.cone_apex::<D>(pts, interior, tol, f0, apex)?;
