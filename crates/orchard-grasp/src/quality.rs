@@ -107,7 +107,8 @@ use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
 use rayon::prelude::*;
 
 use crate::hull::{
-    insert_beyond, nearest_facet, nearest_facet_split, ConvexHull, HullError, HullOptions,
+    far_point_cells, insert_beyond, nearest_facet, nearest_facet_split, ConvexHull, HullError,
+    HullOptions,
 };
 
 /// Settings for [`grasp_quality`] (deserialisable with every field optional).
@@ -736,9 +737,6 @@ fn epsilon_linf(
             extent[a] = extent[a].max(w[a].abs());
         }
     }
-    let mut axes: Vec<usize> = (0..6).collect();
-    axes.sort_by(|&x, &y| extent[x].total_cmp(&extent[y]).then(x.cmp(&y)));
-    axes.truncate(k);
     let radius: f64 = (0..prim.num_contacts())
         .map(|i| {
             prim.contact(i)
@@ -747,18 +745,17 @@ fn epsilon_linf(
                 .fold(0.0, f64::max)
         })
         .sum();
-    let far = 8.0 * radius;
     let tol = hull
         .tolerance()
         .max(options.hull.relative_tolerance * 2.0 * radius + 64.0 * 6.0 * f64::EPSILON * radius);
     let shared = AtomicU64::new(f64::INFINITY.to_bits());
-    let cells: Vec<Vec<[f64; 6]>> = (0..1usize << k)
-        .map(|signs| {
-            axes.iter()
-                .enumerate()
-                .map(|(j, &a)| {
+    let cells: Vec<Vec<[f64; 6]>> = far_point_cells(&extent, k, radius)
+        .into_iter()
+        .map(|fars| {
+            fars.into_iter()
+                .map(|(a, x)| {
                     let mut p = [0.0; 6];
-                    p[a] = if signs >> j & 1 == 1 { -far } else { far };
+                    p[a] = x;
                     p
                 })
                 .collect()

@@ -45,6 +45,7 @@ use thiserror::Error;
 
 pub use linalg::MAX_DIM;
 pub use measure::Hyperplane;
+pub(crate) use nearest::far_point_cells;
 pub use nearest::{nearest_facet, nearest_facet_split, NearestFacet};
 pub(crate) use quickhull::insert_beyond;
 

@@ -73,15 +73,7 @@ pub fn nearest_facet<P: AsRef<[f64]>>(
     options: &HullOptions,
 ) -> Result<(NearestFacet, ConvexHull), HullError> {
     let (mut hull, mut arena, candidates) = simplex_hull(points, options)?;
-    let out = match hull.dim {
-        2 => nearest_d::<2>(&hull, &mut arena, &candidates, None),
-        3 => nearest_d::<3>(&hull, &mut arena, &candidates, None),
-        4 => nearest_d::<4>(&hull, &mut arena, &candidates, None),
-        5 => nearest_d::<5>(&hull, &mut arena, &candidates, None),
-        6 => nearest_d::<6>(&hull, &mut arena, &candidates, None),
-        7 => nearest_d::<7>(&hull, &mut arena, &candidates, None),
-        _ => nearest_d::<8>(&hull, &mut arena, &candidates, None),
-    };
+    let out = nearest_dyn(&hull, &mut arena, &candidates, None);
     match out {
         Ok((mut report, _)) => {
             for list in arena.outside.iter_mut() {
@@ -132,25 +124,20 @@ pub fn nearest_facet_split<P: AsRef<[f64]>>(
     // The original points' tolerance (the far points must not coarsen it), and their rank.
     let tol = tolerance_of(d, &flat, options.relative_tolerance);
     initial_simplex(d, &flat, tol)?;
-    let mut extent: Vec<(f64, usize)> = (0..d)
-        .map(|a| {
-            let e = flat.chunks_exact(d).map(|p| p[a].abs()).fold(0.0, f64::max);
-            (e, a)
-        })
+    let extent: Vec<f64> = (0..d)
+        .map(|a| flat.chunks_exact(d).map(|p| p[a].abs()).fold(0.0, f64::max))
         .collect();
-    extent.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    let axes: Vec<usize> = extent[..k].iter().map(|&(_, a)| a).collect();
     let radius = flat
         .chunks_exact(d)
         .map(|p| p.iter().map(|x| x * x).sum::<f64>().sqrt())
         .fold(0.0, f64::max);
-    let far = 8.0 * radius;
-    let cells: Vec<Vec<f64>> = (0..1usize << k)
-        .map(|signs| {
+    let cells: Vec<Vec<f64>> = far_point_cells(&extent, k, radius)
+        .into_iter()
+        .map(|fars| {
             let mut pts = flat.clone();
-            for (j, &a) in axes.iter().enumerate() {
+            for (a, x) in fars {
                 let mut p = vec![0.0; d];
-                p[a] = if signs >> j & 1 == 1 { -far } else { far };
+                p[a] = x;
                 pts.extend_from_slice(&p);
             }
             pts
@@ -196,6 +183,42 @@ pub fn nearest_facet_split<P: AsRef<[f64]>>(
     })
 }
 
+/// The far points of the `2^k` direction cells of a split search, each as `(axis, coordinate)`
+/// pairs: the `k` axes along which the points extend least (`extent[a]`, ties to the lower
+/// axis), every sign pattern, at `8 radius` (`radius` bounding the points' norms).
+pub(crate) fn far_point_cells(extent: &[f64], k: usize, radius: f64) -> Vec<Vec<(usize, f64)>> {
+    let mut axes: Vec<usize> = (0..extent.len()).collect();
+    axes.sort_by(|&x, &y| extent[x].total_cmp(&extent[y]).then(x.cmp(&y)));
+    axes.truncate(k);
+    let far = 8.0 * radius;
+    (0..1usize << axes.len())
+        .map(|signs| {
+            axes.iter()
+                .enumerate()
+                .map(|(j, &a)| (a, if signs >> j & 1 == 1 { -far } else { far }))
+                .collect()
+        })
+        .collect()
+}
+
+/// [`nearest_d`] dispatched on the dimension.
+fn nearest_dyn(
+    hull: &ConvexHull,
+    arena: &mut Arena,
+    candidates: &[u32],
+    shared: Option<&AtomicU64>,
+) -> Result<(NearestFacet, bool), HullError> {
+    match hull.dim {
+        2 => nearest_d::<2>(hull, arena, candidates, shared),
+        3 => nearest_d::<3>(hull, arena, candidates, shared),
+        4 => nearest_d::<4>(hull, arena, candidates, shared),
+        5 => nearest_d::<5>(hull, arena, candidates, shared),
+        6 => nearest_d::<6>(hull, arena, candidates, shared),
+        7 => nearest_d::<7>(hull, arena, candidates, shared),
+        _ => nearest_d::<8>(hull, arena, candidates, shared),
+    }
+}
+
 /// One cell of [`nearest_facet_split`]: the search on an augmented point set with a shared
 /// upper bound; `true` when the cell was dropped (its result is then only a lower bound).
 fn nearest_cell(
@@ -205,15 +228,7 @@ fn nearest_cell(
     shared: &AtomicU64,
 ) -> Result<(NearestFacet, bool), HullError> {
     let (hull, mut arena, candidates) = simplex_hull_with_tolerance(rows, options, Some(tol))?;
-    let out = match hull.dim {
-        2 => nearest_d::<2>(&hull, &mut arena, &candidates, Some(shared)),
-        3 => nearest_d::<3>(&hull, &mut arena, &candidates, Some(shared)),
-        4 => nearest_d::<4>(&hull, &mut arena, &candidates, Some(shared)),
-        5 => nearest_d::<5>(&hull, &mut arena, &candidates, Some(shared)),
-        6 => nearest_d::<6>(&hull, &mut arena, &candidates, Some(shared)),
-        7 => nearest_d::<7>(&hull, &mut arena, &candidates, Some(shared)),
-        _ => nearest_d::<8>(&hull, &mut arena, &candidates, Some(shared)),
-    };
+    let out = nearest_dyn(&hull, &mut arena, &candidates, Some(shared));
     let alive = arena.alive_count();
     arena.release();
     out.map(|(mut r, dropped)| {
