@@ -575,7 +575,6 @@ fn refine_nearest_facet(
     shared: Option<&AtomicU64>,
 ) -> Result<Refined, HullError> {
     let mut upper = f64::INFINITY;
-    let mut order: Vec<(f64, usize)> = Vec::new();
     let mut new_points: Vec<[f64; 6]> = Vec::new();
     let mut beyond: Vec<usize> = Vec::new();
     let mut s = [0.0; 6];
@@ -618,12 +617,10 @@ fn refine_nearest_facet(
             cut = rescan(hull, &mut cand);
         }
         cand.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        order.clear();
-        order.extend(cand.iter().take(keep).copied());
         new_points.clear();
         beyond.clear();
         let mut nearest_confirmed = false;
-        for (rank, &(b, f)) in order.iter().enumerate() {
+        for (rank, &(b, f)) in cand.iter().take(keep).enumerate() {
             let n = hull.raw_normal(f);
             let u = [n[0], n[1], n[2], n[3], n[4], n[5]];
             let h = support(&u, &mut s);
@@ -649,7 +646,7 @@ fn refine_nearest_facet(
                 break;
             }
         }
-        let lower = order[0].0;
+        let lower = cand[0].0;
         let dropped = !nearest_confirmed
             && shared.is_some_and(|a| lower > f64::from_bits(a.load(Relaxed)) + tol);
         if nearest_confirmed || dropped || rounds >= max_rounds || new_points.is_empty() {

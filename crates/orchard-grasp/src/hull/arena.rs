@@ -1,8 +1,7 @@
 //! The working facet store of the quickhull, and the quickhull step on it.
 //!
-//! During construction every facet is one record in each of two flat arrays, so that a facet
-//! visited by the horizon search or the ridge walk costs two or three cache lines instead of
-//! one per field:
+//! During construction every facet is one record in each of two flat arrays (`u32` indices
+//! keep the store about half the size of `usize` fields):
 //!
 //! - `int` (`u32`, stride `3d + 2`): the `d` vertices, the `d` neighbours (`neighbours[i]` is
 //!   across the ridge opposite `vertices[i]`), the `d` new facets built on the facet's ridges
@@ -106,8 +105,7 @@ impl Arena {
         a.visible.clear();
         a.new_facets.clear();
         a.orphans.clear();
-        // Every slot is reused from scratch: mark all existing outside lists as spare by
-        // keeping them in `outside` beyond the slot count (`slots()` uses `real`).
+        // The cleared outside lists stay, beyond the (now zero) slot count, for new slots.
         a
     }
 
@@ -401,17 +399,15 @@ impl Arena {
         self.stamp += 1;
         let stamp = self.stamp;
         let (seen, vis) = (stamp << 1, (stamp << 1) | 1);
-        let mut visible = std::mem::take(&mut self.visible);
-        let mut new_facets = std::mem::take(&mut self.new_facets);
-        visible.clear();
-        new_facets.clear();
-        visible.push(f0 as u32);
+        self.visible.clear();
+        self.new_facets.clear();
+        self.visible.push(f0 as u32);
         self.set_mark::<D>(f0, vis);
         let h0 = self.dist_d::<D>(pts, f0, apex);
         self.set_apex_dist(f0, h0);
         let mut k = 0;
-        while k < visible.len() {
-            let v = visible[k] as usize;
+        while k < self.visible.len() {
+            let v = self.visible[k] as usize;
             k += 1;
             for g in self.neigh_d::<D>(v) {
                 let g = g as usize;
@@ -422,7 +418,7 @@ impl Arena {
                 self.set_apex_dist(g, h);
                 if h > tol {
                     self.set_mark::<D>(g, vis);
-                    visible.push(g as u32);
+                    self.visible.push(g as u32);
                 } else {
                     self.set_mark::<D>(g, seen);
                 }
@@ -430,87 +426,83 @@ impl Arena {
         }
         // Cone the horizon ridges to the apex (normals from the pencil of the two facets
         // around each horizon ridge, `push_facet`).
-        let result = (|| {
-            for &v in visible.iter() {
-                let v = v as usize;
-                let dv = self.apex_dist(v);
-                let nb = self.neigh_d::<D>(v);
-                for (s, &g) in nb.iter().enumerate() {
-                    let g = g as usize;
-                    if self.mark::<D>(g) == vis {
-                        continue;
+        for k in 0..self.visible.len() {
+            let v = self.visible[k] as usize;
+            let dv = self.apex_dist(v);
+            let nb = self.neigh_d::<D>(v);
+            for (s, &g) in nb.iter().enumerate() {
+                let g = g as usize;
+                if self.mark::<D>(g) == vis {
+                    continue;
+                }
+                let mut verts = self.verts_d::<D>(v);
+                verts[s] = apex as u32;
+                let dg = self.apex_dist(g);
+                let nf = self.push_facet::<D>(pts, interior, &verts, Some((v, g, dv, dg, s)));
+                self.set_neigh::<D>(nf as usize, s, g as u32);
+                self.int[v * int_stride(D) + 2 * D + s] = nf;
+                // Repoint g's link from v to nf.
+                let slot = self
+                    .neigh_d::<D>(g)
+                    .iter()
+                    .position(|&x| x as usize == v)
+                    .ok_or_else(|| topology("horizon facet does not link back"))?;
+                self.set_neigh::<D>(g, slot, nf);
+                self.new_facets.push((nf, v as u32, s as u32));
+            }
+        }
+        if let Some(bits) = ridge_key_bits(pts.len() / D, D) {
+            if self.slots() < (1 << 29) && !self.force_walk {
+                return self.link_by_ridge_table::<D>(bits);
+            }
+        }
+        // Link new facets to each other: the neighbour of new facet F1 (from visible v,
+        // horizon slot s) across slot t is found by rotating around the (d-3)-face
+        // K = v \ {v[s], v[t]} through visible facets until the horizon is met. In the
+        // current facet `cur`, `cross` is the slot of the vertex left behind when moving
+        // on and `keep` the slot of the other vertex outside K.
+        for k in 0..self.new_facets.len() {
+            let (f1, v, s) = self.new_facets[k];
+            let (f1, v, s) = (f1 as usize, v as usize, s as usize);
+            for t in 0..D {
+                if t == s || self.neigh_at::<D>(f1, t) != NONE {
+                    continue;
+                }
+                let (mut cur, mut cross, mut keep) = (v, t, s);
+                let mut steps = 0;
+                loop {
+                    let next = self.neigh_at::<D>(cur, cross) as usize;
+                    if self.mark::<D>(next) != vis {
+                        // The new facet on that horizon ridge replaces cur's vertex at
+                        // `cross` by the apex, so cur's `keep` vertex has the same slot.
+                        let f2 = self.new_at::<D>(cur, cross);
+                        if f2 == NONE || self.neigh_at::<D>(f2 as usize, keep) != NONE {
+                            return Err(topology("horizon ridge walk found no free new facet"));
+                        }
+                        self.set_neigh::<D>(f1, t, f2);
+                        self.set_neigh::<D>(f2 as usize, keep, f1 as u32);
+                        break;
                     }
-                    let mut verts = self.verts_d::<D>(v);
-                    verts[s] = apex as u32;
-                    let dg = self.apex_dist(g);
-                    let nf = self.push_facet::<D>(pts, interior, &verts, Some((v, g, dv, dg, s)));
-                    self.set_neigh::<D>(nf as usize, s, g as u32);
-                    self.int[v * int_stride(D) + 2 * D + s] = nf;
-                    // Repoint g's link from v to nf.
-                    let slot = self
-                        .neigh_d::<D>(g)
+                    let back = self
+                        .neigh_d::<D>(next)
                         .iter()
-                        .position(|&x| x as usize == v)
-                        .ok_or_else(|| topology("horizon facet does not link back"))?;
-                    self.set_neigh::<D>(g, slot, nf);
-                    new_facets.push((nf, v as u32, s as u32));
-                }
-            }
-            if let Some(bits) = ridge_key_bits(pts.len() / D, D) {
-                if self.slots() < (1 << 29) && !self.force_walk {
-                    return self.link_by_ridge_table::<D>(&new_facets, bits);
-                }
-            }
-            // Link new facets to each other: the neighbour of new facet F1 (from visible v,
-            // horizon slot s) across slot t is found by rotating around the (d-3)-face
-            // K = v \ {v[s], v[t]} through visible facets until the horizon is met. In the
-            // current facet `cur`, `cross` is the slot of the vertex left behind when moving
-            // on and `keep` the slot of the other vertex outside K.
-            for &(f1, v, s) in new_facets.iter() {
-                let (f1, v, s) = (f1 as usize, v as usize, s as usize);
-                for t in 0..D {
-                    if t == s || self.neigh_at::<D>(f1, t) != NONE {
-                        continue;
-                    }
-                    let (mut cur, mut cross, mut keep) = (v, t, s);
-                    let mut steps = 0;
-                    loop {
-                        let next = self.neigh_at::<D>(cur, cross) as usize;
-                        if self.mark::<D>(next) != vis {
-                            // The new facet on that horizon ridge replaces cur's vertex at
-                            // `cross` by the apex, so cur's `keep` vertex has the same slot.
-                            let f2 = self.new_at::<D>(cur, cross);
-                            if f2 == NONE || self.neigh_at::<D>(f2 as usize, keep) != NONE {
-                                return Err(topology("horizon ridge walk found no free new facet"));
-                            }
-                            self.set_neigh::<D>(f1, t, f2);
-                            self.set_neigh::<D>(f2 as usize, keep, f1 as u32);
-                            break;
-                        }
-                        let back = self
-                            .neigh_d::<D>(next)
-                            .iter()
-                            .position(|&x| x as usize == cur)
-                            .ok_or_else(|| topology("visible facet does not link back"))?;
-                        let kv = self.int[cur * int_stride(D) + keep];
-                        let kslot = self
-                            .verts_d::<D>(next)
-                            .iter()
-                            .position(|&x| x == kv)
-                            .ok_or_else(|| topology("facet adjacency lost a vertex"))?;
-                        (cur, cross, keep) = (next, kslot, back);
-                        steps += 1;
-                        if steps > visible.len() + 1 {
-                            return Err(topology("horizon ridge walk did not close"));
-                        }
+                        .position(|&x| x as usize == cur)
+                        .ok_or_else(|| topology("visible facet does not link back"))?;
+                    let kv = self.int[cur * int_stride(D) + keep];
+                    let kslot = self
+                        .verts_d::<D>(next)
+                        .iter()
+                        .position(|&x| x == kv)
+                        .ok_or_else(|| topology("facet adjacency lost a vertex"))?;
+                    (cur, cross, keep) = (next, kslot, back);
+                    steps += 1;
+                    if steps > self.visible.len() + 1 {
+                        return Err(topology("horizon ridge walk did not close"));
                     }
                 }
             }
-            Ok(())
-        })();
-        self.visible = visible;
-        self.new_facets = new_facets;
-        result
+        }
+        Ok(())
     }
 
     /// Links the new facets of a step to each other by their shared ridges. The ridge of new
@@ -520,13 +512,9 @@ impl Arena {
     /// xor of the two sharers' codes, gives each side its partner in a second pass. Both passes
     /// are nearly free of unpredictable branches (a sorting network, a sparse table), which
     /// is what makes this faster than walking around the (d-3)-faces through visible facets.
-    fn link_by_ridge_table<const D: usize>(
-        &mut self,
-        new_facets: &[(u32, u32, u32)],
-        bits: u32,
-    ) -> Result<(), HullError> {
+    fn link_by_ridge_table<const D: usize>(&mut self, bits: u32) -> Result<(), HullError> {
         let per = D - 1;
-        let unique = new_facets.len() * per / 2 + 1;
+        let unique = self.new_facets.len() * per / 2 + 1;
         let cap = (2 * unique).next_power_of_two().max(16);
         if self.ridges.len() < cap {
             self.ridges.resize(cap, RidgeEntry::default());
@@ -542,7 +530,8 @@ impl Arena {
         let gen = self.ridge_gen;
         let mut pos = std::mem::take(&mut self.ridge_pos);
         pos.clear();
-        for &(f1, _, s) in new_facets {
+        for k in 0..self.new_facets.len() {
+            let (f1, _, s) = self.new_facets[k];
             let (f1, s) = (f1 as usize, s as usize);
             // The horizon ridge's vertices as `vertex << 8 | slot`, sorted by a
             // branch-free odd-even transposition network (the apex slot sorts last).

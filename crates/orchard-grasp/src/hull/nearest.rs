@@ -131,14 +131,13 @@ pub fn nearest_facet_split<P: AsRef<[f64]>>(
         .chunks_exact(d)
         .map(|p| p.iter().map(|x| x * x).sum::<f64>().sqrt())
         .fold(0.0, f64::max);
+    // Each cell's far points, flat.
     let cells: Vec<Vec<f64>> = far_point_cells(&extent, k, radius)
         .into_iter()
         .map(|fars| {
-            let mut pts = flat.clone();
-            for (a, x) in fars {
-                let mut p = vec![0.0; d];
-                p[a] = x;
-                pts.extend_from_slice(&p);
+            let mut pts = vec![0.0; fars.len() * d];
+            for (j, (a, x)) in fars.into_iter().enumerate() {
+                pts[j * d + a] = x;
             }
             pts
         })
@@ -148,15 +147,14 @@ pub fn nearest_facet_split<P: AsRef<[f64]>>(
     let shared = AtomicU64::new(f64::INFINITY.to_bits());
     let results: Vec<(NearestFacet, bool)> = cells
         .par_iter()
-        .map(|pts| {
-            let rows: Vec<&[f64]> = pts.chunks_exact(d).collect();
+        .map(|fars| {
+            let rows: Vec<&[f64]> = flat.chunks_exact(d).chain(fars.chunks_exact(d)).collect();
             nearest_cell(&rows, options, tol, &shared)
         })
         .collect::<Result<_, _>>()?;
     let (facets, apexes) = results
         .iter()
         .fold((0, 0), |(f, a), (r, _)| (f + r.facets, a + r.apexes));
-    let tolerance = results.iter().map(|(r, _)| r.tolerance).fold(0.0, f64::max);
     // Dropped cells only carry lower bounds above the answer; keep them only if, by
     // round-off, every cell was dropped.
     let any_kept = results.iter().any(|(_, dropped)| !dropped);
@@ -178,7 +176,6 @@ pub fn nearest_facet_split<P: AsRef<[f64]>>(
         facets,
         apexes,
         cells: 1 << k,
-        tolerance,
         ..best
     })
 }

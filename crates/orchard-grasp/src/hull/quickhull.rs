@@ -96,7 +96,8 @@ pub(super) fn simplex_hull<P: AsRef<[f64]>>(
     simplex_hull_with_tolerance(points, options, None)
 }
 
-/// [`simplex_hull`] with the absolute tolerance given instead of taken from the points.
+/// [`simplex_hull`] with the absolute tolerance given instead of taken from the points; a given
+/// tolerance is kept through later insertions ([`ConvexHull::freeze_tolerance`]).
 pub(super) fn simplex_hull_with_tolerance<P: AsRef<[f64]>>(
     points: &[P],
     options: &HullOptions,
@@ -128,7 +129,7 @@ pub(super) fn simplex_hull_with_tolerance<P: AsRef<[f64]>>(
         vertices: Vec::new(),
         tolerance: tol,
         relative_tolerance: rel,
-        tolerance_frozen: false,
+        tolerance_frozen: tolerance.is_some(),
     };
     let mut arena = Arena::take(d);
     // Facet j omits simplex[j]; its neighbour opposite vertex v is the facet omitting v.
