@@ -241,19 +241,7 @@ fn unreachable_point_200mm_along_the_finger_reports_distance_to_workspace() {
     let base = Isometry3::translation(-3.0 * MM, 0.0, -22.0 * MM);
     let target_h = base * Point3::new(200.0 * MM, 0.0, 0.0);
     let mut data = KinematicsData::new(&model);
-    let task = IkTask::Position {
-        link: finger.tip_link,
-        point: Point3::origin(),
-        target_h,
-    };
-    let rep = solve_ik(
-        &model,
-        &mut data,
-        &[task],
-        &model.zero_actuators(),
-        &IkOptions::default(),
-    )
-    .unwrap();
+    let rep = solve_position(&model, &mut data, finger.tip_link, target_h);
     let expect = 200.0 * MM - (125.0f64.powi(2) + 16.0f64.powi(2)).sqrt() * MM;
     match rep.status {
         IkStatus::Unreachable { residual } => {
@@ -353,19 +341,7 @@ fn limits_are_honoured_when_the_target_needs_overflexion() {
     let model = orchard_like_hand();
     let mut data = KinematicsData::new(&model);
     let tip = model.finger(FingerRole::Middle).unwrap().tip_link;
-    let task = IkTask::Position {
-        link: tip,
-        point: Point3::origin(),
-        target_h: Point3::new(-0.05, -0.01, 0.0),
-    };
-    let rep = solve_ik(
-        &model,
-        &mut data,
-        &[task],
-        &model.zero_actuators(),
-        &IkOptions::default(),
-    )
-    .unwrap();
+    let rep = solve_position(&model, &mut data, tip, Point3::new(-0.05, -0.01, 0.0));
     assert!(matches!(rep.status, IkStatus::Unreachable { .. }));
     assert!(model.within_limits(&rep.joint_positions, 0.0));
 }

@@ -174,19 +174,7 @@ fn shipped_hand_unreachable_target_200mm_along_index_reports_distance_to_workspa
     let (_, base): (_, Isometry3<f64>) = IndexFingerGeometry::from_finger(&model, finger).unwrap();
     let target_h = base * Point3::new(200.0 * MM, 0.0, 0.0);
     let mut data = KinematicsData::new(&model);
-    let task = IkTask::Position {
-        link: finger.tip_link,
-        point: Point3::origin(),
-        target_h,
-    };
-    let rep = solve_ik(
-        &model,
-        &mut data,
-        &[task],
-        &model.zero_actuators(),
-        &IkOptions::default(),
-    )
-    .unwrap();
+    let rep = solve_position(&model, &mut data, finger.tip_link, target_h);
     let expect = (200.0 - (125.0f64.powi(2) + 16.0f64.powi(2)).sqrt()) * MM;
     match rep.status {
         IkStatus::Unreachable { residual } => {
@@ -235,18 +223,6 @@ fn regression_multistart_covers_every_actuator_in_16_dimensions() {
     forward_kinematics_actuators(&model, &mut data, &u_true);
     let thumb = model.finger(FingerRole::Thumb).unwrap().tip_link;
     let target_h = Point3::from(data.hand_from(thumb).translation.vector);
-    let task = IkTask::Position {
-        link: thumb,
-        point: Point3::origin(),
-        target_h,
-    };
-    let rep = solve_ik(
-        &model,
-        &mut data,
-        &[task],
-        &model.zero_actuators(),
-        &IkOptions::default(),
-    )
-    .unwrap();
+    let rep = solve_position(&model, &mut data, thumb, target_h);
     assert_eq!(rep.status, IkStatus::Converged);
 }

@@ -399,3 +399,26 @@ pub fn fd_actuator_jacobian(
         },
     )
 }
+
+/// Numerical IK for one position task (the origin of `link` onto `target_h`), from the zero
+/// actuator positions with default options.
+pub fn solve_position(
+    model: &HandModel,
+    data: &mut orchard_kinematics::KinematicsData,
+    link: LinkId,
+    target_h: Point3<f64>,
+) -> orchard_kinematics::IkReport {
+    let task = orchard_kinematics::IkTask::Position {
+        link,
+        point: Point3::origin(),
+        target_h,
+    };
+    orchard_kinematics::solve_ik(
+        model,
+        data,
+        &[task],
+        &model.zero_actuators(),
+        &orchard_kinematics::IkOptions::default(),
+    )
+    .expect("valid IK input")
+}
