@@ -17,7 +17,7 @@ fn setup() -> (HandServo, ActuatorVector, ActuatorVector) {
     let servo = HandServo::new(&model, &ControlParams::builtin(), 1).unwrap();
     let hold = ActuatorVector::from_vec(
         model
-            .actuators
+            .actuators()
             .iter()
             .map(|a| 0.5 * (a.limits.lower + a.limits.upper))
             .collect(),

@@ -15,18 +15,18 @@ use orchard_model::{ActuatorId, HandModel, JointKind};
 /// The estimated load inertia at the output of every actuator, kg m^2 (see the module docs).
 pub fn link_load_inertia(model: &HandModel) -> Vec<f64> {
     // Link frames at zero joint positions (links and joints are in topological order).
-    let mut frames = vec![Isometry3::identity(); model.links.len()];
-    for joint in &model.joints {
+    let mut frames = vec![Isometry3::identity(); model.links().len()];
+    for joint in model.joints() {
         frames[joint.child.0] = frames[joint.parent.0] * joint.origin;
     }
     let dof_inertia: Vec<f64> = model
-        .dofs
+        .dofs()
         .iter()
         .map(|&jid| {
-            let joint = &model.joints[jid.0];
+            let joint = &model.joints()[jid.0];
             let frame = frames[joint.parent.0] * joint.origin;
             let carried = model
-                .links
+                .links()
                 .iter()
                 .enumerate()
                 .filter(|(i, _)| model.joint_path(orchard_model::LinkId(*i)).contains(&jid));
@@ -49,9 +49,9 @@ pub fn link_load_inertia(model: &HandModel) -> Vec<f64> {
     (0..model.actuator_count())
         .map(|a| {
             model
-                .coupling
+                .coupling()
                 .dofs_of(ActuatorId(a))
-                .map(|d| model.coupling.drives[d.0].ratio.powi(2) * dof_inertia[d.0])
+                .map(|d| model.coupling().drives[d.0].ratio.powi(2) * dof_inertia[d.0])
                 .sum()
         })
         .collect()

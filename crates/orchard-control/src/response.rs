@@ -205,7 +205,7 @@ pub fn step_responses(
     let mut servo = HandServo::new(model, params, seed)?;
     let start = ActuatorVector::from_vec(
         model
-            .actuators
+            .actuators()
             .iter()
             .map(|a| {
                 let (lo, hi) = (a.limits.lower, a.limits.upper);
@@ -234,7 +234,7 @@ pub fn step_responses(
         .map(|a| {
             let y = trace.values(Quantity::Position, a);
             Ok(StepResponse {
-                actuator: model.actuators[a].name.clone(),
+                actuator: model.actuators()[a].name.clone(),
                 start_rad: start[a],
                 target_rad: target[a],
                 time_s: trace.time_s().to_vec(),

@@ -111,9 +111,9 @@ impl HandServo {
                     "",
                     format!(
                         "no actuator '{name}' in model '{}' (actuators: {})",
-                        model.name,
+                        model.name(),
                         model
-                            .actuators
+                            .actuators()
                             .iter()
                             .map(|a| a.name.as_str())
                             .collect::<Vec<_>>()
@@ -126,13 +126,13 @@ impl HandServo {
         let substeps = params.electrical_substeps;
         let link_inertia = link_load_inertia(model);
         let mut channels = Vec::with_capacity(model.actuator_count());
-        for (a, actuator) in model.actuators.iter().enumerate() {
+        for (a, actuator) in model.actuators().iter().enumerate() {
             let p = params.for_actuator(&actuator.name);
             let motor_params = &params.motors[&p.motor];
             let src = MotorSource {
                 locator: &loc,
                 table: format!("motors.{}", p.motor),
-                model_element: format!("actuator '{}' of model '{}'", actuator.name, model.name),
+                model_element: format!("actuator '{}' of model '{}'", actuator.name, model.name()),
                 tolerance: params.consistency_tolerance,
             };
             let load_inertia = p.load_inertia_kg_m2.unwrap_or(link_inertia[a]);
@@ -152,8 +152,8 @@ impl HandServo {
             });
         }
         let mut servo = HandServo {
-            names: model.actuators.iter().map(|a| a.name.clone()).collect(),
-            coupling: model.coupling.clone(),
+            names: model.actuators().iter().map(|a| a.name.clone()).collect(),
+            coupling: model.coupling().clone(),
             channels,
             period,
             substeps,

@@ -146,7 +146,7 @@ impl Trajectory {
             if what == "start" {
                 continue;
             }
-            for (a, act) in model.actuators.iter().enumerate() {
+            for (a, act) in model.actuators().iter().enumerate() {
                 if !act.limits.contains(u[a], 1e-9) || !u[a].is_finite() {
                     return Err(ControlError::argument(
                         format!("gesture.{what}[{a}] ({})", act.name),

@@ -36,7 +36,7 @@ fn motor_loaded_with_the_model_stall_torque_stalls_at_the_stall_current() {
     let model = common::hand();
     let p = common::params();
     let m = integrator(&p, 1e-4);
-    let act = &model.actuators[model.actuator_id("index_mcp").unwrap().0];
+    let act = &model.actuators()[model.actuator_id("index_mcp").unwrap().0];
     let mut s = MotorState::default();
     run(&m, &mut s, 1.0, 6.0, act.stall_torque.unwrap());
     // At rest (after yielding a few microradians while the current built up through L).

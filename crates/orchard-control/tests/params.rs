@@ -22,7 +22,7 @@ fn shipped_control_file_agrees_with_the_builtin_model() {
     let params = common::params();
     let servo = HandServo::new(&model, &params, 0).expect("builtin files agree");
     assert_eq!(servo.actuator_count(), 14);
-    for (a, act) in model.actuators.iter().enumerate() {
+    for (a, act) in model.actuators().iter().enumerate() {
         let m = servo.motor(a);
         // The model's gear data are used as they are.
         assert_eq!(m.gear_ratio(), act.gear_ratio.unwrap());

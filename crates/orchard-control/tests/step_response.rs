@@ -58,7 +58,7 @@ fn check_against_second_order(kp: f64, kd: f64, rate_hz: f64, substeps: usize) {
     p.control_rate_hz = rate_hz;
     p.electrical_substeps = substeps;
     // Vary the load inertia over the actuators: 0.5e-4 .. 7e-4 kg m^2.
-    for (a, act) in model.actuators.iter().enumerate() {
+    for (a, act) in model.actuators().iter().enumerate() {
         let mut ap = p.defaults.clone();
         ap.load_inertia_kg_m2 = Some(0.5e-4 * (1.0 + a as f64));
         p.actuators.insert(act.name.clone(), ap);

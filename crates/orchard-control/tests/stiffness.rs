@@ -152,7 +152,7 @@ fn coupled_swing_compliance_blocks_symmetric_motion_and_pinv_is_the_stiffness_on
         .count();
     assert_eq!(rank, model.actuator_count());
     // For motions the coupling allows, dq = A du, the joint torque is K_q dq = A^+T K_u du.
-    let a: DMatrix<f64> = model.coupling.matrix();
+    let a: DMatrix<f64> = model.coupling().matrix();
     let du = DVector::from_fn(14, |j, _| 0.01 * (j as f64 + 1.0));
     let tau = &kq * (&a * &du);
     let tau_u = a.transpose() * tau;

@@ -12,7 +12,7 @@ fn spec(model: &HandModel) -> GestureSpec {
     let frac = |f: f64| {
         ActuatorVector::from_vec(
             model
-                .actuators
+                .actuators()
                 .iter()
                 .map(|a| a.limits.lower + f * (a.limits.upper - a.limits.lower))
                 .collect(),

@@ -63,7 +63,7 @@ pub fn plan_scene(
                 }
             };
             ScenePrimitive {
-                finger: o.finger.map(|f| model.fingers[f].role.name().to_string()),
+                finger: o.finger.map(|f| model.fingers()[f].role.name().to_string()),
                 label: o.name.clone(),
                 kind,
             }

@@ -208,8 +208,8 @@ fn hand_shape(element: &str, geometry: &Geometry) -> Result<Option<HandShape>, G
 /// Link poses at the zero configuration: only used for relative poses of links on one rigid
 /// body, which do not depend on the joint positions.
 fn rest_poses(model: &HandModel) -> Vec<Isometry3<f64>> {
-    let mut pose = vec![Isometry3::identity(); model.links.len()];
-    for joint in &model.joints {
+    let mut pose = vec![Isometry3::identity(); model.links().len()];
+    for joint in model.joints() {
         pose[joint.child.0] = pose[joint.parent.0] * joint.origin;
     }
     pose
@@ -236,7 +236,7 @@ impl GeometryModel {
         let mut warnings = Vec::new();
         let labels = label_links(model, &mut warnings);
         let mut objects = Vec::new();
-        for (li, link) in model.links.iter().enumerate() {
+        for (li, link) in model.links().iter().enumerate() {
             let several = link.collision.len() > 1;
             for (gi, geometry) in link.collision.iter().enumerate() {
                 let element = format!("link '{}' collision[{gi}]", link.name);
@@ -272,11 +272,11 @@ impl GeometryModel {
             }
         }
         let rest = rest_poses(model);
-        for fi in 0..model.fingers.len() {
+        for fi in 0..model.fingers().len() {
             add_pad(model, fi, &labels, &rest, &mut objects, &mut warnings);
         }
         let pairs = allowed_pairs(&objects, &labels, model);
-        let mut finger_objects = vec![Vec::new(); model.fingers.len()];
+        let mut finger_objects = vec![Vec::new(); model.fingers().len()];
         let mut palm_objects = Vec::new();
         for (i, o) in objects.iter().enumerate() {
             match o.finger {
@@ -359,7 +359,7 @@ fn add_pad(
     objects: &mut Vec<GeometryObject>,
     warnings: &mut Vec<ModelWarning>,
 ) {
-    let finger = &model.fingers[fi];
+    let finger = &model.fingers()[fi];
     let tip_body = labels[finger.tip_link.0].body;
     let (tip_link, tip_point) = finger
         .landmarks
@@ -447,7 +447,7 @@ fn add_pad(
                 return;
             };
             objects.push(GeometryObject {
-                name: format!("{}/pad", model.links[tip_link.0].name),
+                name: format!("{}/pad", model.links()[tip_link.0].name),
                 link: tip_link,
                 finger: Some(fi),
                 segment: Segment::Fingertip,
@@ -462,7 +462,7 @@ fn add_pad(
                 message: format!(
                     "no capsule or sphere at the tip point: added a pad sphere of the pad radius \
                      {rho} m on link '{}'",
-                    model.links[tip_link.0].name
+                    model.links()[tip_link.0].name
                 ),
             });
         }
@@ -477,14 +477,14 @@ fn allowed_pairs(
 ) -> Vec<(usize, usize)> {
     // The body a body is attached to through its (movable) parent joint.
     let parent_body = |body: LinkId| -> Option<LinkId> {
-        model.links[body.0]
+        model.links()[body.0]
             .parent_joint
-            .map(|j| labels[model.joints[j.0].parent.0].body)
+            .map(|j| labels[model.joints()[j.0].parent.0].body)
     };
     let on_palm = |o: &GeometryObject| {
         let thumb = o
             .finger
-            .is_some_and(|f| model.fingers[f].role == orchard_model::FingerRole::Thumb);
+            .is_some_and(|f| model.fingers()[f].role == orchard_model::FingerRole::Thumb);
         matches!(o.segment, Segment::Knuckle | Segment::Proximal)
             || (thumb && o.segment == Segment::Middle)
     };

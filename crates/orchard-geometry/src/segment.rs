@@ -86,10 +86,10 @@ fn chain_segment(k: usize, n: usize) -> Segment {
 
 /// The label of every link (indexed by [`LinkId`]), by the rule of the module docs.
 pub(crate) fn label_links(model: &HandModel, warnings: &mut Vec<ModelWarning>) -> Vec<LinkLabel> {
-    let n_links = model.links.len();
+    let n_links = model.links().len();
     let parent_of = |l: usize| -> Option<(usize, bool)> {
-        model.links[l].parent_joint.map(|j| {
-            let joint = &model.joints[j.0];
+        model.links()[l].parent_joint.map(|j| {
+            let joint = &model.joints()[j.0];
             (joint.parent.0, joint.kind.is_movable())
         })
     };
@@ -104,7 +104,7 @@ pub(crate) fn label_links(model: &HandModel, warnings: &mut Vec<ModelWarning>) -
     }
     // Chain links of every finger.
     let mut chain: Vec<Option<(usize, Segment)>> = vec![None; n_links];
-    for (fi, finger) in model.fingers.iter().enumerate() {
+    for (fi, finger) in model.fingers().iter().enumerate() {
         let mut path = Vec::new();
         let mut cur = finger.tip_link.0;
         while cur != finger.base_link.0 {
@@ -127,10 +127,12 @@ pub(crate) fn label_links(model: &HandModel, warnings: &mut Vec<ModelWarning>) -
             match chain[l] {
                 None => chain[l] = Some((fi, chain_segment(k, n))),
                 Some((other, _)) => warnings.push(ModelWarning {
-                    element: format!("link '{}'", model.links[l].name),
+                    element: format!("link '{}'", model.links()[l].name),
                     message: format!(
                         "on the chains of fingers '{}' and '{}': labelled as '{}'",
-                        model.fingers[other].name, finger.name, model.fingers[other].name
+                        model.fingers()[other].name,
+                        finger.name,
+                        model.fingers()[other].name
                     ),
                 }),
             }

@@ -28,7 +28,7 @@ fn placed(
 fn every_orchard_finger_has_proximal_middle_distal_and_fingertip_objects_and_the_palm_is_palm() {
     let (model, geometry) = orchard();
     assert!(geometry.warnings().is_empty(), "{:?}", geometry.warnings());
-    for (f, finger) in model.fingers.iter().enumerate() {
+    for (f, finger) in model.fingers().iter().enumerate() {
         let segments: Vec<Segment> = geometry
             .finger_objects(f)
             .iter()
@@ -58,7 +58,7 @@ fn every_orchard_finger_has_proximal_middle_distal_and_fingertip_objects_and_the
     );
     // Named links carry their phalanx: the chain rule gives the model's own names.
     for (i, o) in geometry.objects().iter().enumerate() {
-        let link = &model.links[o.link.0].name;
+        let link = &model.links()[o.link.0].name;
         let expected = match link.rsplit('_').next().unwrap() {
             "palm" => Segment::Palm,
             "knuckle" => Segment::Knuckle,
@@ -76,7 +76,7 @@ fn every_orchard_finger_has_proximal_middle_distal_and_fingertip_objects_and_the
 fn the_orchard_pad_is_the_distal_capsule_beyond_one_pad_radius_from_its_end() {
     let (model, geometry) = orchard();
     let f = model
-        .fingers
+        .fingers()
         .iter()
         .position(|f| f.name == "index")
         .unwrap();
@@ -267,7 +267,11 @@ fn allegro_links_are_labelled_by_chain_position_and_its_meshes_are_skipped_with_
     let model = orchard_model::urdf::load_urdf(&path).expect("allegro loads");
     let geometry = GeometryModel::from_hand(&model).expect("allegro geometry");
     assert!(geometry.is_empty(), "every Allegro collision is a mesh");
-    let meshes = model.links.iter().map(|l| l.collision.len()).sum::<usize>();
+    let meshes = model
+        .links()
+        .iter()
+        .map(|l| l.collision.len())
+        .sum::<usize>();
     assert_eq!(meshes, 21);
     let skipped = geometry
         .warnings()
@@ -289,7 +293,7 @@ fn allegro_links_are_labelled_by_chain_position_and_its_meshes_are_skipped_with_
         ("pf", "ring"),
         ("th", "thumb"),
     ] {
-        let finger = model.fingers.iter().position(|x| x.name == role).unwrap();
+        let finger = model.fingers().iter().position(|x| x.name == role).unwrap();
         for (k, s) in [
             (1, Segment::Knuckle),
             (2, Segment::Proximal),

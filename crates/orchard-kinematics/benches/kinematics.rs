@@ -90,7 +90,7 @@ fn point_jacobian_one_tip(bencher: Bencher, name: &str) {
     let m = model(name);
     let mut data = KinematicsData::new(&m);
     forward_kinematics(&m, &mut data, &mid_q(&m));
-    let tip = m.fingers[0].tip_link;
+    let tip = m.fingers()[0].tip_link;
     let mut jac = Matrix6xX::zeros(m.dof_count());
     bencher.bench_local(|| {
         point_jacobian(
@@ -109,7 +109,7 @@ fn point_jacobian_one_tip(bencher: Bencher, name: &str) {
 #[divan::bench(args = MODELS)]
 fn finger_chain_tip(bencher: Bencher, name: &str) {
     let m = model(name);
-    let chain = FingerChain::for_finger(&m, &m.fingers[0]).unwrap();
+    let chain = FingerChain::for_finger(&m, &m.fingers()[0]).unwrap();
     let q = mid_q(&m);
     let qc: Vec<f64> = chain.dofs().iter().map(|d| q[d.0]).collect();
     bencher.bench_local(|| black_box(chain.tip_position(black_box(&qc))));

@@ -28,7 +28,7 @@ fn options() -> WorkspaceOptions {
 fn workspace_sampling(bencher: Bencher) {
     let model = orchard_model::builtin::orchard_hand();
     let opts = options();
-    let n = SAMPLES_PER_FINGER * model.fingers.len() as u64;
+    let n = SAMPLES_PER_FINGER * model.fingers().len() as u64;
     bencher
         .counter(ItemsCount::new(n))
         .bench(|| sample_workspaces(&model, &opts, &|_| {}).unwrap());

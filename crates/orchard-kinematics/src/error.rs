@@ -46,13 +46,13 @@ pub(crate) fn check_link(
     link: orchard_model::LinkId,
     model: &orchard_model::HandModel,
 ) -> Result<(), KinematicsError> {
-    if link.0 < model.links.len() {
+    if link.0 < model.links().len() {
         Ok(())
     } else {
         Err(KinematicsError::UnknownLink {
             what: what.to_string(),
             link: link.0,
-            link_count: model.links.len(),
+            link_count: model.links().len(),
         })
     }
 }

@@ -54,7 +54,7 @@ impl FingerChain {
         let mut dofs = Vec::new();
         for j in path {
             let mut s = program.steps[j.0];
-            if let Some(d) = model.joints[j.0].dof {
+            if let Some(d) = model.joints()[j.0].dof {
                 s.dof = dofs.len();
                 dofs.push(d);
             }

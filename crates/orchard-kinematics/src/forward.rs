@@ -18,7 +18,7 @@ use crate::program::{KinematicProgram, Motion, TransKind};
 
 /// Per-evaluation buffers for kinematics algorithms, plus the model's compiled
 /// [`KinematicProgram`]. Create once per model with [`KinematicsData::new`] and reuse. A data
-/// buffer used with a model that does not match its program (an edited clone, another model) is
+/// buffer used with another model (one its program was not compiled from) is
 /// rebuilt for that model by [`forward_kinematics`] and [`crate::compute_joint_jacobians`], so a
 /// stale program never runs.
 #[derive(Clone, Debug)]
@@ -48,7 +48,7 @@ impl KinematicsData {
     pub fn new(model: &HandModel) -> Self {
         let n = model.dof_count();
         Self {
-            hand_from_link: vec![Isometry3::identity(); model.links.len()],
+            hand_from_link: vec![Isometry3::identity(); model.links().len()],
             joint_axis_h: vec![Vector3::zeros(); n],
             joint_origin_h: vec![Point3::origin(); n],
             joint_jacobians: Matrix6xX::zeros(n),
@@ -66,10 +66,21 @@ impl KinematicsData {
         &self.program
     }
 
-    /// Rebuilds the buffers and the program for `model` unless the program already matches it
+    /// Rebuilds the buffers and the program for `model` unless the program was compiled from it
+    /// (or one of its clones: same [`HandModel::stamp`]) or from an equal model
     /// ([`KinematicProgram::matches`]). Returns true when it rebuilt.
+    #[inline]
     pub fn ensure_model(&mut self, model: &HandModel) -> bool {
+        if self.program.stamp == model.stamp() {
+            return false;
+        }
+        self.ensure_other_model(model)
+    }
+
+    #[cold]
+    fn ensure_other_model(&mut self, model: &HandModel) -> bool {
         if self.program.matches(model) {
+            self.program.stamp = model.stamp();
             return false;
         }
         *self = KinematicsData::new(model);
@@ -145,7 +156,7 @@ pub fn forward_kinematics_actuators(
 pub fn forward_kinematics_reference(model: &HandModel, data: &mut KinematicsData, q: &JointVector) {
     assert_eq!(q.len(), model.dof_count(), "joint vector length");
     data.hand_from_link[0] = Isometry3::identity();
-    for joint in &model.joints {
+    for joint in model.joints() {
         let qj = joint.dof.map_or(0.0, |d| q[d.0]);
         let parent = data.hand_from_link[joint.parent.0];
         data.hand_from_link[joint.child.0] = parent * joint.origin * joint_motion(&joint.kind, qj);

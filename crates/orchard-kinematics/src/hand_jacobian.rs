@@ -111,7 +111,7 @@ pub fn hand_jacobian_actuators(
         j_h.ncols(),
     )?;
     let mut j_u = DMatrix::zeros(j_h.nrows(), model.actuator_count());
-    for (dof, drive) in model.coupling.drives.iter().enumerate() {
+    for (dof, drive) in model.coupling().drives.iter().enumerate() {
         let mut dst = j_u.column_mut(drive.actuator.0);
         dst.axpy(drive.ratio, &j_h.column(dof), 1.0);
     }

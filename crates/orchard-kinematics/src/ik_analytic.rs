@@ -181,13 +181,13 @@ impl IndexFingerGeometry {
             .ok_or_else(|| bad("first joint not on the tip path".into()))?;
         let mut base = Isometry3::identity();
         for j in &path[..first] {
-            if model.joints[j.0].kind.is_movable() {
+            if model.joints()[j.0].kind.is_movable() {
                 return Err(bad(format!(
                     "movable joint '{}' above the finger",
-                    model.joints[j.0].name
+                    model.joints()[j.0].name
                 )));
             }
-            base *= model.joints[j.0].origin;
+            base *= model.joints()[j.0].origin;
         }
         let rest = &path[first..];
         if rest.len() != 5 {
@@ -197,7 +197,7 @@ impl IndexFingerGeometry {
         }
         let mut rows = Vec::with_capacity(5);
         for (k, j) in rest.iter().enumerate() {
-            let joint = &model.joints[j.0];
+            let joint = &model.joints()[j.0];
             match (k, &joint.kind) {
                 (0..=3, JointKind::Revolute { axis }) if (axis.z - 1.0).abs() < TOL => {}
                 (4, JointKind::Fixed) => {}

@@ -384,7 +384,7 @@ impl<'a> Solver<'a> {
             free_index[a] = Some(k);
         }
         let dof_free = model
-            .coupling
+            .coupling()
             .drives
             .iter()
             .map(|d| free_index[d.actuator.0].map(|k| (k, d.ratio)))
@@ -416,7 +416,7 @@ impl<'a> Solver<'a> {
         u: &ActuatorVector,
         with_jacobian: bool,
     ) -> f64 {
-        for (i, d) in model.coupling.drives.iter().enumerate() {
+        for (i, d) in model.coupling().drives.iter().enumerate() {
             self.q[i] = d.ratio * u[d.actuator.0] + d.offset;
         }
         compute_joint_jacobians(model, data, &self.q);

@@ -172,7 +172,7 @@ pub fn actuator_jacobian(
     } else {
         j_u.fill(0.0);
     }
-    for (dof, drive) in model.coupling.drives.iter().enumerate() {
+    for (dof, drive) in model.coupling().drives.iter().enumerate() {
         let src = j_q.column(dof);
         let mut dst = j_u.column_mut(drive.actuator.0);
         for r in 0..6 {

@@ -167,7 +167,7 @@ fn landmark(finger: &Finger, name: &str) -> Result<(LinkId, Point3<f64>), Kapand
 }
 
 fn link_radius(model: &HandModel, link: LinkId) -> f64 {
-    model.links[link.0]
+    model.links()[link.0]
         .collision
         .iter()
         .filter_map(|g| match g {
@@ -180,9 +180,9 @@ fn link_radius(model: &HandModel, link: LinkId) -> f64 {
 
 /// The axis of `link`'s parent joint in the link frame (z when the joint is fixed).
 fn parent_axis(model: &HandModel, link: LinkId) -> Vector3<f64> {
-    model.links[link.0]
+    model.links()[link.0]
         .parent_joint
-        .and_then(|j| model.joints[j.0].kind.axis())
+        .and_then(|j| model.joints()[j.0].kind.axis())
         .map_or_else(Vector3::z, Unit::into_inner)
 }
 
@@ -257,8 +257,8 @@ pub fn kapandji_targets(model: &HandModel) -> Result<Vec<KapandjiTarget>, Kapand
     };
     let crease = |ph: &Phalanx| -> Point3<f64> {
         let mut r = link_radius(model, ph.link);
-        if let Some(j) = model.links[ph.link.0].parent_joint {
-            r = r.max(link_radius(model, model.joints[j.0].parent));
+        if let Some(j) = model.links()[ph.link.0].parent_joint {
+            r = r.max(link_radius(model, model.joints()[j.0].parent));
         }
         ph.start + ph.palmar * r
     };
@@ -277,7 +277,7 @@ pub fn kapandji_targets(model: &HandModel) -> Result<Vec<KapandjiTarget>, Kapand
     let (mt_l, mt_p) = tip(middle)?;
     let (rt_l, rt_p) = tip(ring)?;
     let (palm_l, palm_p) = model
-        .fingers
+        .fingers()
         .iter()
         .find_map(|f| f.landmarks.iter().find(|l| l.name == "palm"))
         .map(|l| (l.link, l.point))
@@ -399,7 +399,7 @@ pub fn kapandji_test(
         }
         let mut free: Vec<_> = dofs
             .iter()
-            .map(|d| model.coupling.drives[d.0].actuator)
+            .map(|d| model.coupling().drives[d.0].actuator)
             .collect();
         free.sort_unstable();
         free.dedup();
@@ -433,7 +433,7 @@ pub fn kapandji_test(
             level: target.level,
             name: target.name.to_string(),
             description: target.description.to_string(),
-            target_link: model.links[target.link.0].name.clone(),
+            target_link: model.links()[target.link.0].name.clone(),
             target_point_link: target.point_link,
             pass: residual <= options.tolerance && model.within_limits(q, 1e-9),
             residual,

@@ -8,11 +8,13 @@
 //! looking at the model's `Isometry3`s or axes again. The program is built by
 //! [`crate::KinematicsData::new`] and lives in the data buffer.
 //!
-//! A program keeps a copy of what it was compiled from (each joint's kind, origin, parent, child
-//! and DOF, each link's parent joint), and [`KinematicProgram::matches`] compares the model
-//! against it exactly. [`crate::forward_kinematics`] and [`crate::compute_joint_jacobians`]
-//! recompile when the model does not match (a model edited after its data was built, or another
-//! model), so a stale program can never run.
+//! Models are immutable, so a program compiled from a model stays right for it and its clones:
+//! the program records the model's [`HandModel::stamp`], and the check before every FK is one
+//! comparison. A data buffer used with another model (a different stamp) falls back to
+//! [`KinematicProgram::matches`], which compares the model against the copy the program keeps
+//! of what it was compiled from (each joint's kind, origin, parent, child and DOF, each link's
+//! parent joint); [`crate::forward_kinematics`] and [`crate::compute_joint_jacobians`] recompile
+//! when that differs, so a program never runs on a model it was not compiled from.
 
 use nalgebra::{Isometry3, Vector3};
 use orchard_model::{HandModel, JointKind};
@@ -88,6 +90,8 @@ pub struct KinematicProgram {
     compiled_from: Vec<JointSource>,
     /// Each link's parent joint when compiled (the ancestor lists come from them).
     link_parents: Vec<Option<orchard_model::JointId>>,
+    /// The stamp of the model (or an equal one) the program is known to match.
+    pub(crate) stamp: u64,
 }
 
 /// The parts of a joint a step is compiled from.
@@ -106,9 +110,9 @@ const ALIGN_TOL: f64 = 1e-14;
 impl KinematicProgram {
     /// Compiles `model`.
     pub fn new(model: &HandModel) -> Self {
-        let mut steps = Vec::with_capacity(model.joints.len());
+        let mut steps = Vec::with_capacity(model.joints().len());
         let mut dof_step = vec![0usize; model.dof_count()];
-        for (si, joint) in model.joints.iter().enumerate() {
+        for (si, joint) in model.joints().iter().enumerate() {
             let (motion, sign, axis) = classify(&joint.kind);
             let dof = joint.dof.map_or(usize::MAX, |d| d.0);
             if dof != usize::MAX {
@@ -137,8 +141,8 @@ impl KinematicProgram {
         }
         let dof_half_scale = dof_step.iter().map(|&si| 0.5 * steps[si].sign).collect();
         let mut ancestor_dofs = Vec::new();
-        let mut ancestor_start = Vec::with_capacity(model.links.len() + 1);
-        for l in 0..model.links.len() {
+        let mut ancestor_start = Vec::with_capacity(model.links().len() + 1);
+        for l in 0..model.links().len() {
             ancestor_start.push(ancestor_dofs.len());
             ancestor_dofs.extend(
                 model
@@ -163,8 +167,9 @@ impl KinematicProgram {
         Self {
             compiled_from,
             link_parents,
+            stamp: model.stamp(),
             steps,
-            link_count: model.links.len(),
+            link_count: model.links().len(),
             dof_count: model.dof_count(),
             ancestor_dofs,
             ancestor_start,

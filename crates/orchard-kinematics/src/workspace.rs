@@ -162,7 +162,7 @@ fn actuator_interval(
     finger: &str,
     a: ActuatorId,
 ) -> Result<[f64; 2], WorkspaceError> {
-    let act = &model.actuators[a.0];
+    let act = &model.actuators()[a.0];
     let err = |message: String| WorkspaceError::ActuatorRange {
         finger: finger.to_string(),
         actuator: act.name.clone(),
@@ -174,9 +174,9 @@ fn actuator_interval(
     let mut all_rotary = true;
     let mut max_ratio: f64 = 0.0;
     let mut centre = 0.0;
-    for dof in model.coupling.dofs_of(a) {
+    for dof in model.coupling().dofs_of(a) {
         let joint = model.dof_joint(dof);
-        let drive = model.coupling.drives[dof.0];
+        let drive = model.coupling().drives[dof.0];
         all_rotary &= matches!(
             joint.kind,
             JointKind::Revolute { .. } | JointKind::Continuous { .. }
@@ -230,11 +230,11 @@ struct FingerPlan {
 }
 
 fn plan(model: &HandModel, options: &WorkspaceOptions) -> Result<Vec<FingerPlan>, WorkspaceError> {
-    if model.fingers.is_empty() {
-        return Err(WorkspaceError::NoFingers(model.name.clone()));
+    if model.fingers().is_empty() {
+        return Err(WorkspaceError::NoFingers(model.name().to_string()));
     }
     let indices: Vec<usize> = match &options.fingers {
-        None => (0..model.fingers.len()).collect(),
+        None => (0..model.fingers().len()).collect(),
         Some(names) => {
             if names.is_empty() {
                 return Err(WorkspaceError::InvalidOptions {
@@ -246,7 +246,7 @@ fn plan(model: &HandModel, options: &WorkspaceOptions) -> Result<Vec<FingerPlan>
                 .iter()
                 .map(|n| {
                     model
-                        .fingers
+                        .fingers()
                         .iter()
                         .position(|f| &f.name == n)
                         .ok_or_else(|| WorkspaceError::UnknownFinger(n.clone()))
@@ -256,7 +256,7 @@ fn plan(model: &HandModel, options: &WorkspaceOptions) -> Result<Vec<FingerPlan>
     };
     let mut plans = Vec::with_capacity(indices.len());
     for index in indices {
-        let finger = &model.fingers[index];
+        let finger = &model.fingers()[index];
         let chain = FingerChain::for_finger(model, finger).map_err(|source| {
             WorkspaceError::Kinematics {
                 finger: finger.name.clone(),
@@ -268,7 +268,7 @@ fn plan(model: &HandModel, options: &WorkspaceOptions) -> Result<Vec<FingerPlan>
             .dofs()
             .iter()
             .map(|d| {
-                let drive = model.coupling.drives[d.0];
+                let drive = model.coupling().drives[d.0];
                 let slot = match actuators.iter().position(|&a| a == drive.actuator) {
                     Some(s) => s,
                     None => {
@@ -378,7 +378,7 @@ pub fn sample_workspaces(
     let fingers = plans
         .iter()
         .map(|p| {
-            let finger = &model.fingers[p.index];
+            let finger = &model.fingers()[p.index];
             FingerWorkspace {
                 finger: finger.name.clone(),
                 role: finger.role,
@@ -389,7 +389,7 @@ pub fn sample_workspaces(
         })
         .collect();
     Ok(Workspaces {
-        model_name: model.name.clone(),
+        model_name: model.name().to_string(),
         sampling: options.sampling.clone(),
         fingers,
     })

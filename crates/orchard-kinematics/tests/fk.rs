@@ -115,7 +115,7 @@ fn finger_chain_matches_full_fk() {
         let mut data = KinematicsData::new(&model);
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let point = Point3::new(0.01, -0.02, 0.005);
-        let chains: Vec<FingerChain> = (0..model.links.len())
+        let chains: Vec<FingerChain> = (0..model.links().len())
             .map(|l| FingerChain::new(&model, orchard_model::LinkId(l), point).unwrap())
             .collect();
         for _ in 0..20 {

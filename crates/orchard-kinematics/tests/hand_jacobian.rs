@@ -136,7 +136,7 @@ proptest! {
         let q = q_from_fractions(&model, &f);
         // Actuator positions whose joints are q (each drive is q = r u + o).
         let mut u = ActuatorVector::zeros(model.actuator_count());
-        for (dof, d) in model.coupling.drives.iter().enumerate() {
+        for (dof, d) in model.coupling().drives.iter().enumerate() {
             u[d.actuator.0] = (q[dof] - d.offset) / d.ratio;
         }
         let contacts = pinch_contacts(&model);

@@ -19,7 +19,7 @@ fn index_dofs(model: &HandModel, finger: FingerRole) -> Vec<usize> {
         .unwrap()
         .joints
         .iter()
-        .map(|j| model.joints[j.0].dof.unwrap().0)
+        .map(|j| model.joints()[j.0].dof.unwrap().0)
         .collect()
 }
 

@@ -17,7 +17,7 @@ fn the_within_limits_solution_is_the_original_and_its_branch_follows_the_sign_of
     let finger = model.finger_by_name("index").unwrap();
     let (g, _) = IndexFingerGeometry::from_finger(&model, finger).unwrap();
     let limits: [orchard_model::JointLimits; 4] =
-        std::array::from_fn(|k| model.joints[finger.joints[k].0].limits);
+        std::array::from_fn(|k| model.joints()[finger.joints[k].0].limits);
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let n = 4000;
     let (mut backward, mut several_in_limits) = (0, 0);

@@ -21,7 +21,7 @@ fn check_model_at(
     let mut j = Matrix6xX::zeros(0);
     let mut j2 = Matrix6xX::zeros(0);
     compute_joint_jacobians(model, &mut data, q);
-    for l in 0..model.links.len() {
+    for l in 0..model.links().len() {
         let link = LinkId(l);
         point_jacobian(model, &data, link, point, &mut j).unwrap();
         point_jacobian_from_joint_jacobians(model, &data, link, point, &mut j2).unwrap();
@@ -63,7 +63,7 @@ proptest! {
             forward_kinematics_actuators(&model, &mut data, &u);
             let point = Point3::new(0.004, 0.0, -0.002);
             let mut ju = Matrix6xX::zeros(0);
-            for l in 0..model.links.len() {
+            for l in 0..model.links().len() {
                 point_jacobian_actuators(&model, &data, LinkId(l), &point, &mut ju).unwrap();
                 let fd = fd_actuator_jacobian(&model, &u, LinkId(l), &point);
                 let err = (&ju - &fd).abs().max();
@@ -87,7 +87,7 @@ fn actuator_jacobian_equals_dense_coupling_product() {
     let mut ju = Matrix6xX::zeros(0);
     point_jacobian(&model, &data, tip, &Point3::origin(), &mut jq).unwrap();
     actuator_jacobian(&model, &jq, &mut ju).unwrap();
-    let dense = &jq * model.coupling.matrix();
+    let dense = &jq * model.coupling().matrix();
     assert!((ju - dense).abs().max() < 1e-15);
 }
 

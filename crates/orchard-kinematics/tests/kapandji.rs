@@ -41,7 +41,7 @@ fn targets_match_hand_derived_definitions() {
     assert_eq!(t.len(), 10);
     for ((level, link, p), target) in expected_targets().into_iter().zip(&t) {
         assert_eq!(target.level, level);
-        assert_eq!(m.links[target.link.0].name, link, "level {level}");
+        assert_eq!(m.links()[target.link.0].name, link, "level {level}");
         let p = Point3::new(p[0], p[1], p[2]) * 1e-3;
         assert!(
             (target.point_link - p).norm() < 1e-12,

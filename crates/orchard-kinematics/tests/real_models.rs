@@ -20,7 +20,7 @@ fn orchard() -> HandModel {
 fn allegro() -> HandModel {
     let m = orchard_model::urdf::load_urdf(&urdf_path("allegro_hand_r.urdf")).unwrap();
     assert_eq!(
-        (m.dof_count(), m.fingers.len()),
+        (m.dof_count(), m.fingers().len()),
         (16, 4),
         "Allegro: 16 DOF, 4 fingers"
     );
@@ -29,7 +29,7 @@ fn allegro() -> HandModel {
 
 fn shadow() -> HandModel {
     let m = orchard_model::urdf::load_urdf(&urdf_path("shadowhand.urdf")).unwrap();
-    assert!(m.fingers.len() >= 5, "Shadow: five fingers");
+    assert!(m.fingers().len() >= 5, "Shadow: five fingers");
     m
 }
 
@@ -57,9 +57,9 @@ fn compiled_fk_matches_reference_on_shipped_and_urdf_models() {
                 assert!(
                     (a.translation.vector - b.translation.vector).norm() < 1e-14,
                     "{}",
-                    model.name
+                    model.name()
                 );
-                assert!(a.rotation.angle_to(&b.rotation) < 1e-14, "{}", model.name);
+                assert!(a.rotation.angle_to(&b.rotation) < 1e-14, "{}", model.name());
             }
         }
     }
@@ -76,11 +76,11 @@ proptest! {
             compute_joint_jacobians(&model, &mut data, &q);
             let mut j = Matrix6xX::zeros(0);
             let point = Point3::new(0.003, -0.002, 0.001);
-            for f in &model.fingers {
+            for f in model.fingers() {
                 point_jacobian(&model, &data, f.tip_link, &point, &mut j).unwrap();
                 let fd = fd_joint_jacobian(&model, &q, f.tip_link, &point);
                 let err = (&j - &fd).abs().max();
-                prop_assert!(err < 1e-7, "{} finger {}: {:e}", model.name, f.name, err);
+                prop_assert!(err < 1e-7, "{} finger {}: {:e}", model.name(), f.name, err);
             }
         }
     }
@@ -93,7 +93,7 @@ proptest! {
         forward_kinematics_actuators(&model, &mut data, &u);
         let mut ju = Matrix6xX::zeros(0);
         let h = 1e-6;
-        for f in &model.fingers {
+        for f in model.fingers() {
             point_jacobian_actuators(&model, &data, f.tip_link, &Point3::origin(), &mut ju).unwrap();
             let mut d2 = KinematicsData::new(&model);
             for a in 0..model.actuator_count() {
@@ -110,7 +110,7 @@ proptest! {
                 let w = (rp * rm.inverse()).scaled_axis() / (2.0 * h);
                 let col = ju.column(a);
                 prop_assert!((col.fixed_rows::<3>(0) - v).norm() < 1e-7 && (col.fixed_rows::<3>(3) - w).norm() < 1e-7,
-                    "finger {} actuator {}", f.name, model.actuators[a].name);
+                    "finger {} actuator {}", f.name, model.actuators()[a].name);
             }
         }
     }
@@ -122,12 +122,12 @@ proptest! {
             let u_true = random_u(&model, &mut rng);
             let mut data = KinematicsData::new(&model);
             forward_kinematics_actuators(&model, &mut data, &u_true);
-            for f in &model.fingers {
+            for f in model.fingers() {
                 let target_h = Point3::from(data.hand_from(f.tip_link).translation.vector);
                 let task = IkTask::Position { link: f.tip_link, point: Point3::origin(), target_h };
                 let mut d2 = KinematicsData::new(&model);
                 let rep = solve_ik(&model, &mut d2, &[task], &model.zero_actuators(), &IkOptions::default()).unwrap();
-                prop_assert_eq!(rep.status, IkStatus::Converged, "{} {}", model.name, f.name);
+                prop_assert_eq!(rep.status, IkStatus::Converged, "{} {}", model.name(), f.name);
                 prop_assert!(model.within_limits(&rep.joint_positions, 1e-12));
                 forward_kinematics(&model, &mut d2, &rep.joint_positions);
                 prop_assert!((Point3::from(d2.hand_from(f.tip_link).translation.vector) - target_h).norm() < 1e-7);
@@ -140,7 +140,7 @@ proptest! {
         let model = orchard();
         let finger = model.finger(FingerRole::Index).unwrap();
         let (g, base) = IndexFingerGeometry::from_finger(&model, finger).unwrap();
-        let dofs: Vec<usize> = finger.joints.iter().map(|j| model.joints[j.0].dof.unwrap().0).collect();
+        let dofs: Vec<usize> = finger.joints.iter().map(|j| model.joints()[j.0].dof.unwrap().0).collect();
         let u = random_u(&model, &mut ChaCha8Rng::seed_from_u64(seed));
         let mut data = KinematicsData::new(&model);
         let q = forward_kinematics_actuators(&model, &mut data, &u);
@@ -196,14 +196,14 @@ fn finger_chain_matches_full_fk_on_urdf_models() {
         let mut data = KinematicsData::new(&model);
         let mut rng = ChaCha8Rng::seed_from_u64(2);
         let chains: Vec<FingerChain> = model
-            .fingers
+            .fingers()
             .iter()
             .map(|f| FingerChain::for_finger(&model, f).unwrap())
             .collect();
         for _ in 0..20 {
             let q = random_q(&model, &mut rng);
             forward_kinematics(&model, &mut data, &q);
-            for (f, c) in model.fingers.iter().zip(&chains) {
+            for (f, c) in model.fingers().iter().zip(&chains) {
                 let e = Point3::from(data.hand_from(f.tip_link).translation.vector);
                 assert!((c.tip_position_full(&q) - e).norm() < 1e-14);
             }

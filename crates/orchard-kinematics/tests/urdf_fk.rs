@@ -222,14 +222,14 @@ fn check(model: &HandModel, text: &str, n: usize, seed: u64) {
         let q_by_name = sample_q(&joints, &mut rng);
         // Drive the model through its actuators (one per independent joint, named after it).
         let mut u = ActuatorVector::zeros(model.actuator_count());
-        for (i, a) in model.actuators.iter().enumerate() {
+        for (i, a) in model.actuators().iter().enumerate() {
             u[i] = q_by_name[&a.name];
         }
         let q = model.joints_from_actuators(&u);
         forward_kinematics(model, &mut data, &q);
         let want = xml_fk(&joints, &q_by_name);
-        assert_eq!(want.len(), model.links.len());
-        for (i, link) in model.links.iter().enumerate() {
+        assert_eq!(want.len(), model.links().len());
+        for (i, link) in model.links().iter().enumerate() {
             let got = data.hand_from_link[i].to_homogeneous();
             let w = &want[&link.name];
             for r in 0..4 {

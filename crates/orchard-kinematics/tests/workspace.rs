@@ -315,7 +315,7 @@ fn halton_samples_match_reference_forward_kinematics() {
     let fw = &ws.fingers[0];
     let ranges = [SWING, FLEX1, FLEX2]; // actuator limits are wider than the joint limits
     let mut data = KinematicsData::new(&model);
-    let tip = model.fingers[0].tip_link;
+    let tip = model.fingers()[0].tip_link;
     for i in [0u64, 1, 2, 17, 8191, 8192, 8193, 12_345, 29_999] {
         let q: Vec<f64> = [2u64, 3, 5]
             .iter()
@@ -343,7 +343,7 @@ fn grid_contains_the_limit_corners() {
     let pts = &ws.fingers[0].points_h;
     assert_eq!(pts.len(), 27);
     let mut data = KinematicsData::new(&model);
-    let tip = model.fingers[0].tip_link;
+    let tip = model.fingers()[0].tip_link;
     for q in [
         [SWING.0, FLEX1.0, FLEX2.0],
         [SWING.1, FLEX1.1, FLEX2.1],

@@ -314,27 +314,55 @@ pub enum ModelSource {
     Memory,
 }
 
-/// An immutable hand description. Build with [`HandModel::new`].
+/// An immutable hand description. Build with [`HandModel::new`] (or a loader), read through
+/// the accessors ([`HandModel::links`], [`HandModel::joints`], ...).
 ///
-/// The fields are public for now; read them through the accessors ([`HandModel::links`],
-/// [`HandModel::joints`], ...), which will stay when the fields become private. Editing a field
-/// of a built model bypasses every check of [`HandModel::new`]: rebuild from [`ModelParts`]
-/// instead.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// The fields are private so that a built model always satisfies the checks of
+/// [`HandModel::new`]; to change a model, edit its [`ModelParts`] and build again. Every built
+/// model carries a [`HandModel::stamp`] that its clones share, which lets compiled data (the
+/// kinematic program) recognise the model it was built for with one comparison.
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct HandModel {
-    pub name: String,
-    pub source: ModelSource,
+    pub(crate) name: String,
+    pub(crate) source: ModelSource,
     /// Links in topological order; `links[0]` is the root (hand frame H).
-    pub links: Vec<Link>,
+    pub(crate) links: Vec<Link>,
     /// Joints in topological order (fixed joints included).
-    pub joints: Vec<Joint>,
+    pub(crate) joints: Vec<Joint>,
     /// For each DOF, the joint that owns it.
-    pub dofs: Vec<JointId>,
-    pub actuators: Vec<Actuator>,
-    pub coupling: Coupling,
-    pub fingers: Vec<Finger>,
+    pub(crate) dofs: Vec<JointId>,
+    pub(crate) actuators: Vec<Actuator>,
+    pub(crate) coupling: Coupling,
+    pub(crate) fingers: Vec<Finger>,
     /// Non-fatal problems found while loading (missing meshes, guessed values).
-    pub warnings: Vec<ModelWarning>,
+    pub(crate) warnings: Vec<ModelWarning>,
+    #[serde(skip)]
+    pub(crate) stamp: ModelStamp,
+}
+
+/// The identity of one built model value: unique per [`HandModel::new`], shared by clones. It
+/// takes no part in equality (two models built from the same parts are equal).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ModelStamp(pub(crate) u64);
+
+impl ModelStamp {
+    /// A stamp no other model has.
+    pub(crate) fn fresh() -> Self {
+        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+        ModelStamp(NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed))
+    }
+}
+
+impl Default for ModelStamp {
+    fn default() -> Self {
+        ModelStamp::fresh()
+    }
+}
+
+impl PartialEq for ModelStamp {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// The unchecked parts of a model, as a loader assembles them. Links and joints may be in any
@@ -373,6 +401,11 @@ impl HandModel {
         crate::model::build::build(parts, source)
     }
 
+    /// The identity of this model value: unique to each built model, shared by its clones
+    /// (models are immutable, so equal stamps mean equal models).
+    pub fn stamp(&self) -> u64 {
+        self.stamp.0
+    }
     /// The model's name.
     pub fn name(&self) -> &str {
         &self.name

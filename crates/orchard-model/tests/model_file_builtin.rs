@@ -10,8 +10,8 @@ use proptest::prelude::*;
 /// Plain forward kinematics (parent * origin * motion), written here so that the test does not
 /// depend on the kinematics crate.
 fn hand_from_links(m: &HandModel, q: &JointVector) -> Vec<Isometry3<f64>> {
-    let mut out = vec![Isometry3::identity(); m.links.len()];
-    for j in &m.joints {
+    let mut out = vec![Isometry3::identity(); m.links().len()];
+    for j in m.joints() {
         let qj = j.dof.map_or(0.0, |d| q[d.0]);
         let motion = match j.kind {
             JointKind::Revolute { axis } | JointKind::Continuous { axis } => Isometry3::from_parts(
@@ -43,10 +43,10 @@ fn assert_close(a: &Point3<f64>, b: &Point3<f64>, tol: f64, what: &str) {
 #[test]
 fn builtin_model_parses_and_has_15_joints_14_actuators() {
     let m = orchard_hand();
-    assert_eq!(m.name, "orchard_hand");
+    assert_eq!(m.name(), "orchard_hand");
     assert_eq!(m.dof_count(), 15);
     assert_eq!(m.actuator_count(), 14);
-    assert_eq!(m.fingers.len(), 4);
+    assert_eq!(m.fingers().len(), 4);
     for (name, role) in [
         ("thumb", FingerRole::Thumb),
         ("index", FingerRole::Index),
@@ -56,7 +56,7 @@ fn builtin_model_parses_and_has_15_joints_14_actuators() {
         let f = m.finger_by_name(name).unwrap();
         assert_eq!(f.role, role);
         assert_eq!(f.base_link, m.root());
-        assert_eq!(m.links[f.tip_link.0].name, format!("{name}_tip"));
+        assert_eq!(m.links()[f.tip_link.0].name, format!("{name}_tip"));
         let expected_joints = if name == "middle" { 3 } else { 4 };
         assert_eq!(f.joints.len(), expected_joints, "{name} movable joints");
         assert_eq!(f.pad_radius, Some(0.010));
@@ -70,18 +70,18 @@ fn builtin_model_parses_and_has_15_joints_14_actuators() {
     // The middle finger's row 1 is fixed: no swing DOF.
     assert!(m.dof_id("middle_swing").is_none());
     assert!(matches!(
-        m.joints[m.joint_id("middle_swing").unwrap().0].kind,
+        m.joints()[m.joint_id("middle_swing").unwrap().0].kind,
         JointKind::Fixed
     ));
     // Palm landmark on the root, on the palm box's palm-side face.
     let palm = m
-        .fingers
+        .fingers()
         .iter()
         .flat_map(|f| &f.landmarks)
         .find(|l| l.name == "palm")
         .unwrap();
     assert_eq!(palm.link, m.root());
-    let Some(Geometry::Box { pose, half_extents }) = m.links[0].collision.first() else {
+    let Some(Geometry::Box { pose, half_extents }) = m.links()[0].collision.first() else {
         panic!("palm box missing");
     };
     let local = pose.inverse() * palm.point;
@@ -96,7 +96,7 @@ fn builtin_model_parses_and_has_15_joints_14_actuators() {
 fn builtin_joint_limits_follow_notes() {
     let m = orchard_hand();
     let lim = |j: &str| {
-        let l = m.joints[m.joint_id(j).unwrap().0].limits;
+        let l = m.joints()[m.joint_id(j).unwrap().0].limits;
         (l.lower.to_degrees(), l.upper.to_degrees())
     };
     let close = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() < 1e-9 && (a.1 - b.1).abs() < 1e-9;
@@ -117,7 +117,7 @@ fn builtin_joint_limits_follow_notes() {
 #[test]
 fn builtin_actuators_are_n20_with_data_sheet_values() {
     let m = orchard_hand();
-    for a in &m.actuators {
+    for a in m.actuators() {
         let stall = a.stall_torque.unwrap();
         let current = a.current_limit.unwrap();
         assert!(
@@ -135,19 +135,19 @@ fn builtin_actuators_are_n20_with_data_sheet_values() {
         assert!((a.torque_constant.unwrap() * current - stall).abs() < 1e-12);
     }
     let u = m.actuator_id("index_ring_swing").unwrap();
-    let dofs: Vec<_> = m.coupling.dofs_of(u).collect();
+    let dofs: Vec<_> = m.coupling().dofs_of(u).collect();
     assert_eq!(dofs.len(), 2);
 }
 
 #[test]
 fn builtin_links_have_mass_and_capsules() {
     let m = orchard_hand();
-    let total: f64 = m.links.iter().map(|l| l.mass).sum();
+    let total: f64 = m.links().iter().map(|l| l.mass).sum();
     // Four fingers of ~60 g plus a ~110 g palm: a few hundred grams.
     assert!((0.2..0.6).contains(&total), "total mass {total} kg");
     for f in ["thumb", "index", "middle", "ring"] {
         for (link, r) in [("proximal", 0.012), ("middle", 0.012), ("distal", 0.010)] {
-            let l = &m.links[m.link_id(&format!("{f}_{link}")).unwrap().0];
+            let l = &m.links()[m.link_id(&format!("{f}_{link}")).unwrap().0];
             assert!(l.mass > 0.0);
             let Some(Geometry::Capsule(c)) = l.collision.first() else {
                 panic!("{f}_{link}: no capsule");

@@ -104,11 +104,11 @@ fn general_form_converts_units_to_si() {
     let m = parse(SMALL).unwrap();
     assert_eq!(m.dof_count(), 3);
     assert_eq!(m.actuator_count(), 2);
-    let palm = &m.links[0];
+    let palm = &m.links()[0];
     assert_eq!(palm.name, "palm");
     assert!((palm.mass - 0.1).abs() < 1e-15);
     assert!((palm.center_of_mass - Point3::new(0.001, 0.002, 0.003)).norm() < 1e-15);
-    let j1 = &m.joints[m.joint_id("j1").unwrap().0];
+    let j1 = &m.joints()[m.joint_id("j1").unwrap().0];
     assert!((j1.origin.translation.vector - Vector3::new(0.01, 0.0, 0.0)).norm() < 1e-15);
     // rpy yaw 90 deg: x -> y.
     assert!((j1.origin.rotation * Vector3::x() - Vector3::y()).norm() < 1e-12);
@@ -118,10 +118,10 @@ fn general_form_converts_units_to_si() {
     assert_eq!(j1.effort_limit, Some(0.1));
     assert!((j1.velocity_limit.unwrap() - std::f64::consts::PI).abs() < 1e-12);
     // D-H origin: Rx(90) Dx(11 mm) Dz(4 mm): translation (0.011, -0.004, 0).
-    let j2 = &m.joints[m.joint_id("j2").unwrap().0];
+    let j2 = &m.joints()[m.joint_id("j2").unwrap().0];
     assert!((j2.origin.translation.vector - Vector3::new(0.011, -0.004, 0.0)).norm() < 1e-15);
     assert_eq!(j2.kind.axis().unwrap().into_inner(), Vector3::z());
-    let j3 = &m.joints[m.joint_id("j3").unwrap().0];
+    let j3 = &m.joints()[m.joint_id("j3").unwrap().0];
     assert!(matches!(j3.kind, JointKind::Prismatic { .. }));
     assert!((j3.limits.upper - 0.02).abs() < 1e-15);
     // Coupling: q2 = 2 u1 + 10 deg.
@@ -131,7 +131,7 @@ fn general_form_converts_units_to_si() {
     let q = m.joints_from_actuators(&u);
     assert!((q[m.dof_id("j2").unwrap().0] - (0.2 + 10f64.to_radians())).abs() < 1e-15);
     // Actuator a1 inherits the motor type; its implied limits intersect j1 and j2 mapped back.
-    let a = &m.actuators[a1.0];
+    let a = &m.actuators()[a1.0];
     assert_eq!(a.gear_ratio, Some(100.0));
     assert_eq!(a.torque_constant, Some(0.2));
     assert!((a.limits.lower - (-5f64).to_radians()).abs() < 1e-12); // j2: (0 - 10)/2 deg
@@ -346,9 +346,9 @@ landmarks = [{ name = "mcp", link = "f_prox", point_mm = [0, 0, 0] }, { name = "
 "#;
     let a = from_toml_str(modular, ModelSource::Memory).unwrap();
     let b = from_toml_str(general, ModelSource::Memory).unwrap();
-    assert_eq!(a.links, b.links);
-    assert_eq!(a.joints.len(), b.joints.len());
-    for (ja, jb) in a.joints.iter().zip(&b.joints) {
+    assert_eq!(a.links(), b.links());
+    assert_eq!(a.joints().len(), b.joints().len());
+    for (ja, jb) in a.joints().iter().zip(b.joints()) {
         assert_eq!(ja.name, jb.name);
         assert_eq!(ja.kind, jb.kind);
         assert_eq!((ja.parent, ja.child, ja.dof), (jb.parent, jb.child, jb.dof));
@@ -356,9 +356,9 @@ landmarks = [{ name = "mcp", link = "f_prox", point_mm = [0, 0, 0] }, { name = "
         assert!((ja.origin.translation.vector - jb.origin.translation.vector).norm() < 1e-15);
         assert!(ja.origin.rotation.angle_to(&jb.origin.rotation) < 1e-12);
     }
-    assert_eq!(a.actuators, b.actuators);
-    assert_eq!(a.coupling, b.coupling);
-    assert_eq!(a.fingers, b.fingers);
+    assert_eq!(a.actuators(), b.actuators());
+    assert_eq!(a.coupling(), b.coupling());
+    assert_eq!(a.fingers(), b.fingers());
 }
 
 #[test]
@@ -381,8 +381,8 @@ fn load_model_dispatches_on_extension() {
     let toml_path = dir.join("small.toml");
     std::fs::write(&toml_path, SMALL).unwrap();
     let m = load_model(&toml_path).unwrap();
-    assert_eq!(m.name, "small");
-    assert_eq!(m.source, ModelSource::File(toml_path.clone()));
+    assert_eq!(m.name(), "small");
+    assert_eq!(m.source(), &ModelSource::File(toml_path.clone()));
     // A broken file names its path.
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, "format = ").unwrap();

@@ -51,7 +51,7 @@ proptest! {
     #[test]
     fn dh_origin_is_eq1_at_zero_angle(alpha in -180.0f64..180.0, a in -50.0f64..50.0, d in -50.0f64..50.0) {
         let m = one_joint(&format!("dh = {{ alpha_deg = {alpha:?}, a_mm = {a:?}, d_mm = {d:?} }}"));
-        let t = m.joints[0].origin.to_homogeneous();
+        let t = m.joints()[0].origin.to_homogeneous();
         let (sa, ca) = alpha.to_radians().sin_cos();
         let (a, d) = (a * 1e-3, d * 1e-3);
         // Eq. (1) with theta = 0.
@@ -73,7 +73,7 @@ proptest! {
             "origin = {{ xyz_mm = [{:?}, {:?}, {:?}], rpy_deg = [{:?}, {:?}, {:?}] }}",
             xyz[0], xyz[1], xyz[2], rpy[0], rpy[1], rpy[2]
         ));
-        let o = m.joints[0].origin;
+        let o = m.joints()[0].origin;
         let r = rz(rpy[2].to_radians()) * ry(rpy[1].to_radians()) * rx(rpy[0].to_radians());
         prop_assert!((o.rotation.to_rotation_matrix().into_inner() - r).abs().max() < 1e-12);
         let t = Vector3::new(xyz[0], xyz[1], xyz[2]) * 1e-3;

@@ -27,17 +27,17 @@ fn independent_joints_get_one_actuator_each_named_after_them() {
     let m = from_urdf_str(CHAIN, ModelSource::Memory, None).unwrap();
     assert_eq!(m.dof_count(), 5);
     assert_eq!(m.actuator_count(), 2);
-    let a = &m.actuators[m.actuator_id("a").unwrap().0];
+    let a = &m.actuators()[m.actuator_id("a").unwrap().0];
     assert_eq!(a.stall_torque, Some(0.7));
     assert_eq!((a.limits.lower, a.limits.upper), (-1.0, 1.0));
-    let d = &m.actuators[m.actuator_id("d").unwrap().0];
+    let d = &m.actuators()[m.actuator_id("d").unwrap().0];
     assert_eq!(
         d.stall_torque, None,
         "continuous joint without <limit> has no effort limit"
     );
     assert!(m.actuator_id("b").is_none() && m.actuator_id("c").is_none());
     let drives_of_a: Vec<&str> = m
-        .coupling
+        .coupling()
         .dofs_of(m.actuator_id("a").unwrap())
         .map(|dof| m.dof_joint(dof).name.as_str())
         .collect();

@@ -220,7 +220,7 @@ fn continuous_without_limit_is_fine() {
     );
     let xml = one_joint(r#"name="spin" type="continuous""#, &body);
     let m = from_urdf_str(&xml, ModelSource::Memory, None).unwrap();
-    assert!(!m.joints[0].limits.lower.is_finite() && !m.joints[0].limits.upper.is_finite());
+    assert!(!m.joints()[0].limits.lower.is_finite() && !m.joints()[0].limits.upper.is_finite());
 }
 
 #[test]
@@ -466,7 +466,7 @@ mod garbled {
                 format!("{}{}{}", &text[..cut], junk, &text[end..])
             };
             match from_urdf_str(&garbled, ModelSource::Memory, None) {
-                Ok(m) => prop_assert!(m.links.len() <= 21),
+                Ok(m) => prop_assert!(m.links().len() <= 21),
                 Err(e) => prop_assert!(!e.to_string().is_empty()),
             }
         }

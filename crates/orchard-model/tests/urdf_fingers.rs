@@ -61,11 +61,11 @@ const HAND: &str = r#"<robot name="test_hand">
 
 fn names(m: &HandModel, f: &orchard_model::Finger) -> (String, String, Vec<String>) {
     (
-        m.links[f.base_link.0].name.clone(),
-        m.links[f.tip_link.0].name.clone(),
+        m.links()[f.base_link.0].name.clone(),
+        m.links()[f.tip_link.0].name.clone(),
         f.joints
             .iter()
-            .map(|j| m.joints[j.0].name.clone())
+            .map(|j| m.joints()[j.0].name.clone())
             .collect(),
     )
 }
@@ -74,7 +74,7 @@ fn names(m: &HandModel, f: &orchard_model::Finger) -> (String, String, Vec<Strin
 fn fingers_are_leaves_with_movable_joints_below_the_first_branching_link() {
     let m = from_urdf_str(HAND, ModelSource::Memory, None).unwrap();
     assert_eq!(
-        m.fingers.len(),
+        m.fingers().len(),
         4,
         "the camera has no movable joint: not a finger"
     );
@@ -101,7 +101,7 @@ fn fingers_are_leaves_with_movable_joints_below_the_first_branching_link() {
     let lm: Vec<(&str, &str)> = index
         .landmarks
         .iter()
-        .map(|l| (l.name.as_str(), m.links[l.link.0].name.as_str()))
+        .map(|l| (l.name.as_str(), m.links()[l.link.0].name.as_str()))
         .collect();
     assert_eq!(
         lm,
@@ -119,7 +119,7 @@ fn fingers_are_leaves_with_movable_joints_below_the_first_branching_link() {
     assert_eq!(thumb.landmarks.len(), 1, "fewer than 3 joints: tip only");
     // Unrecognised names: role Other, named after the tip link.
     let others: Vec<&str> = m
-        .fingers
+        .fingers()
         .iter()
         .filter(|f| f.role == FingerRole::Other)
         .map(|f| f.name.as_str())
@@ -138,7 +138,7 @@ fn duplicate_roles_are_named_after_their_tips() {
         .replace("\"claw2\"", "\"index_c\"");
     let m = from_urdf_str(&xml, ModelSource::Memory, None).unwrap();
     let mut idx: Vec<&str> = m
-        .fingers
+        .fingers()
         .iter()
         .filter(|f| f.role == FingerRole::Index)
         .map(|f| f.name.as_str())
@@ -154,9 +154,9 @@ fn a_single_chain_is_one_finger_from_the_root() {
         <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
       <joint name="bc" type="fixed"><parent link="b"/><child link="c"/></joint></robot>"#;
     let m = from_urdf_str(xml, ModelSource::Memory, None).unwrap();
-    assert_eq!(m.fingers.len(), 1);
+    assert_eq!(m.fingers().len(), 1);
     assert_eq!(
-        names(&m, &m.fingers[0]),
+        names(&m, &m.fingers()[0]),
         ("a".into(), "c".into(), vec!["ab".into()])
     );
 }
@@ -186,7 +186,7 @@ fn allegro_wonik_link_numbers_give_roles() {
     let xml = format!(r#"<robot name="allegro_hand_right">{links}{joints}</robot>"#);
     let m = from_urdf_str(&xml, ModelSource::Memory, None).unwrap();
     assert_eq!(
-        (m.dof_count(), m.actuator_count(), m.fingers.len()),
+        (m.dof_count(), m.actuator_count(), m.fingers().len()),
         (16, 16, 4)
     );
     for (role, tip) in [
@@ -196,7 +196,7 @@ fn allegro_wonik_link_numbers_give_roles() {
         (FingerRole::Thumb, "link_15.0_tip"),
     ] {
         let f = m.finger(role).unwrap_or_else(|| panic!("{role:?}"));
-        assert_eq!(m.links[f.tip_link.0].name, tip);
+        assert_eq!(m.links()[f.tip_link.0].name, tip);
     }
 }
 
@@ -213,7 +213,7 @@ fn fingers_can_be_overridden_through_urdf_parts() {
         landmarks: vec![],
     });
     let m = HandModel::new(parts, ModelSource::Memory).unwrap();
-    assert_eq!(m.fingers.len(), 1);
-    let f = &m.fingers[0];
+    assert_eq!(m.fingers().len(), 1);
+    let f = &m.fingers()[0];
     assert_eq!(names(&m, f).2, ["wrist", "i1", "i2", "i3"]);
 }

@@ -41,7 +41,7 @@ const SHAPES: &str = r#"<robot name="shapes">
 #[test]
 fn origin_rpy_is_fixed_axis_rz_ry_rx() {
     let m = from_urdf_str(SHAPES, ModelSource::Memory, None).unwrap();
-    let j = &m.joints[m.joint_id("j").unwrap().0];
+    let j = &m.joints()[m.joint_id("j").unwrap().0];
     let r = j.origin.rotation.to_rotation_matrix().into_inner();
     assert!((r - rpy_matrix(0.3, -0.5, 1.1)).norm() < 1e-12, "{r}");
     assert!((j.origin.translation.vector - Vector3::new(0.1, 0.2, -0.3)).norm() < 1e-15);
@@ -50,7 +50,7 @@ fn origin_rpy_is_fixed_axis_rz_ry_rx() {
 #[test]
 fn axis_is_normalised_and_limits_are_read() {
     let m = from_urdf_str(SHAPES, ModelSource::Memory, None).unwrap();
-    let j = &m.joints[m.joint_id("j").unwrap().0];
+    let j = &m.joints()[m.joint_id("j").unwrap().0];
     let JointKind::Revolute { axis } = j.kind else {
         panic!("{:?}", j.kind)
     };
@@ -63,16 +63,19 @@ fn axis_is_normalised_and_limits_are_read() {
 fn default_axis_is_x() {
     let xml = SHAPES.replace(r#"<axis xyz="0 3 4"/>"#, "");
     let m = from_urdf_str(&xml, ModelSource::Memory, None).unwrap();
-    assert_eq!(m.joints[0].kind.axis().unwrap().into_inner(), Vector3::x());
+    assert_eq!(
+        m.joints()[0].kind.axis().unwrap().into_inner(),
+        Vector3::x()
+    );
 }
 
 #[test]
 fn inertial_gives_mass_and_centre_of_mass() {
     let m = from_urdf_str(SHAPES, ModelSource::Memory, None).unwrap();
-    let palm = &m.links[m.link_id("palm").unwrap().0];
+    let palm = &m.links()[m.link_id("palm").unwrap().0];
     assert_eq!(palm.mass, 0.25);
     assert_eq!(palm.center_of_mass, Point3::new(0.01, -0.02, 0.03));
-    let finger = &m.links[m.link_id("finger").unwrap().0];
+    let finger = &m.links()[m.link_id("finger").unwrap().0];
     assert_eq!(
         (finger.mass, finger.center_of_mass),
         (0.0, Point3::origin())
@@ -82,7 +85,7 @@ fn inertial_gives_mass_and_centre_of_mass() {
 #[test]
 fn collision_shapes_map_to_geometry_and_visuals_are_not_collision() {
     let m = from_urdf_str(SHAPES, ModelSource::Memory, None).unwrap();
-    let palm = &m.links[m.link_id("palm").unwrap().0];
+    let palm = &m.links()[m.link_id("palm").unwrap().0];
     assert_eq!(
         palm.collision.len(),
         4,
@@ -150,7 +153,7 @@ impl Drop for Scratch {
 }
 
 fn meshes_of(m: &orchard_model::HandModel, link: &str) -> Vec<(String, bool)> {
-    m.links[m.link_id(link).unwrap().0]
+    m.links()[m.link_id(link).unwrap().0]
         .collision
         .iter()
         .filter_map(|g| match g {
@@ -212,8 +215,8 @@ fn meshes_are_found_by_package_relative_and_absolute_paths() {
         );
     }
     // Only the missing package mesh warns, once, although 3 links use it in 6 places.
-    assert_eq!(m.warnings.len(), 1, "{:#?}", m.warnings);
-    let w = &m.warnings[0];
+    assert_eq!(m.warnings().len(), 1, "{:#?}", m.warnings());
+    let w = &m.warnings()[0];
     assert_eq!(w.element, "link 'a' mesh");
     assert!(
         w.message
@@ -241,10 +244,10 @@ fn meshes_without_base_directory_are_unresolved_with_a_warning_each() {
         [false, false, false, true, true]
     );
     // own.stl, x.stl, rel/b.stl, missing.stl.
-    assert_eq!(m.warnings.len(), 4, "{:#?}", m.warnings);
+    assert_eq!(m.warnings().len(), 4, "{:#?}", m.warnings());
     assert!(
-        m.warnings[0].message.contains("no base directory"),
+        m.warnings()[0].message.contains("no base directory"),
         "{}",
-        m.warnings[0]
+        m.warnings()[0]
     );
 }

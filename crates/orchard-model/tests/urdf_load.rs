@@ -52,14 +52,14 @@ fn xml_counts(path: &PathBuf) -> XmlCounts {
 }
 
 fn check_against_xml(model: &HandModel, counts: &XmlCounts) {
-    assert_eq!(model.links.len(), counts.links);
+    assert_eq!(model.links().len(), counts.links);
     let revolute = model
-        .joints
+        .joints()
         .iter()
         .filter(|j| matches!(j.kind, JointKind::Revolute { .. }))
         .count();
     let fixed = model
-        .joints
+        .joints()
         .iter()
         .filter(|j| j.kind == JointKind::Fixed)
         .count();
@@ -74,7 +74,7 @@ fn check_against_xml(model: &HandModel, counts: &XmlCounts) {
     assert_eq!(model.actuator_count(), model.dof_count() - counts.mimics);
     // Meshes are absent in the test data: exactly one warning per distinct mesh file.
     let mesh_warnings: Vec<_> = model
-        .warnings
+        .warnings()
         .iter()
         .filter(|w| w.element.ends_with("mesh"))
         .collect();
@@ -82,7 +82,7 @@ fn check_against_xml(model: &HandModel, counts: &XmlCounts) {
         mesh_warnings.len(),
         counts.distinct_meshes.len(),
         "{:#?}",
-        model.warnings
+        model.warnings()
     );
     for f in &counts.distinct_meshes {
         let n = mesh_warnings
@@ -91,7 +91,7 @@ fn check_against_xml(model: &HandModel, counts: &XmlCounts) {
             .count();
         assert_eq!(n, 1, "warnings naming mesh {f}");
     }
-    for l in &model.links {
+    for l in model.links() {
         for g in &l.collision {
             if let Geometry::Mesh { resolved, .. } = g {
                 assert!(
@@ -112,19 +112,22 @@ fn allegro_loads_with_16_dofs_16_actuators_4_fingers() {
     assert_eq!(model.dof_count(), 16);
     assert_eq!(model.actuator_count(), 16);
     assert!(model
-        .dofs
+        .dofs()
         .iter()
-        .all(|j| matches!(model.joints[j.0].kind, JointKind::Revolute { .. })));
-    assert_eq!(model.links[0].name, "base_link");
+        .all(|j| matches!(model.joints()[j.0].kind, JointKind::Revolute { .. })));
+    assert_eq!(model.links()[0].name, "base_link");
     // Each actuator is named after its joint and drives it alone, with the effort limit.
-    for a in &model.actuators {
-        let j = &model.joints[model.joint_id(&a.name).unwrap().0];
+    for a in model.actuators() {
+        let j = &model.joints()[model.joint_id(&a.name).unwrap().0];
         assert_eq!(a.stall_torque, j.effort_limit);
         assert_eq!(a.limits, j.limits);
     }
-    assert_eq!(model.coupling.matrix(), nalgebra::DMatrix::identity(16, 16));
+    assert_eq!(
+        model.coupling().matrix(),
+        nalgebra::DMatrix::identity(16, 16)
+    );
 
-    assert_eq!(model.fingers.len(), 4);
+    assert_eq!(model.fingers().len(), 4);
     for (role, tip, first_joint) in [
         (FingerRole::Index, "if5", "jif1"),
         (FingerRole::Middle, "mf5", "jmf1"),
@@ -134,15 +137,15 @@ fn allegro_loads_with_16_dofs_16_actuators_4_fingers() {
         let f = model
             .finger(role)
             .unwrap_or_else(|| panic!("no {role:?} finger"));
-        assert_eq!(model.links[f.tip_link.0].name, tip);
-        assert_eq!(model.links[f.base_link.0].name, "base_link");
+        assert_eq!(model.links()[f.tip_link.0].name, tip);
+        assert_eq!(model.links()[f.base_link.0].name, "base_link");
         assert_eq!(f.joints.len(), 4);
-        assert_eq!(model.joints[f.joints[0].0].name, first_joint);
+        assert_eq!(model.joints()[f.joints[0].0].name, first_joint);
         let lm: Vec<&str> = f.landmarks.iter().map(|l| l.name.as_str()).collect();
         assert_eq!(lm, ["tip", "mcp", "pip", "dip"]);
     }
     // rpy origins are read: jth1 has rpy = "-0.0872665 0 0", xyz = "-0.0182 0.016958 -0.0723".
-    let jth1 = &model.joints[model.joint_id("jth1").unwrap().0];
+    let jth1 = &model.joints()[model.joint_id("jth1").unwrap().0];
     let (axis, angle) = jth1.origin.rotation.axis_angle().unwrap();
     assert!((angle - 0.0872665).abs() < 1e-12);
     assert!((axis.into_inner() - -nalgebra::Vector3::x()).norm() < 1e-12);
@@ -160,9 +163,9 @@ fn shadow_loads_with_24_revolute_dofs_and_5_fingers() {
     // The file has no <mimic>: every DOF has its own actuator.
     assert_eq!(counts.mimics, 0);
     assert_eq!(model.actuator_count(), 24);
-    assert_eq!(model.links[0].name, "forearm");
+    assert_eq!(model.links()[0].name, "forearm");
 
-    assert_eq!(model.fingers.len(), 5);
+    assert_eq!(model.fingers().len(), 5);
     for (role, tip, n_joints) in [
         (FingerRole::Thumb, "thdistal", 5),
         (FingerRole::Index, "ffdistal", 4),
@@ -173,21 +176,21 @@ fn shadow_loads_with_24_revolute_dofs_and_5_fingers() {
         let f = model
             .finger(role)
             .unwrap_or_else(|| panic!("no {role:?} finger"));
-        assert_eq!(model.links[f.tip_link.0].name, tip);
+        assert_eq!(model.links()[f.tip_link.0].name, tip);
         // The wrist joints are above the palm, so not part of any finger.
-        assert_eq!(model.links[f.base_link.0].name, "palm");
+        assert_eq!(model.links()[f.base_link.0].name, "palm");
         assert_eq!(f.joints.len(), n_joints, "{role:?}");
     }
     let ff = model.finger(FingerRole::Index).unwrap();
     let mcp = ff.landmarks.iter().find(|l| l.name == "mcp").unwrap();
-    assert_eq!(model.links[mcp.link.0].name, "ffproximal");
+    assert_eq!(model.links()[mcp.link.0].name, "ffproximal");
 }
 
 #[test]
 fn allegro_mesh_warning_names_link_and_file() {
     let model = load_urdf(&data("allegro_hand_r.urdf")).unwrap();
     let w = model
-        .warnings
+        .warnings()
         .iter()
         .find(|w| w.message.contains("40_10_link_f1.stl"))
         .expect("warning for the f1 mesh");

@@ -168,14 +168,14 @@ pub struct ClosingModel {
 impl ClosingModel {
     /// Precomputes the actuator-to-link map and the feasible actuator ranges.
     pub fn new(model: &HandModel) -> Result<Self, PlanningError> {
-        let n_links = model.links.len();
+        let n_links = model.links().len();
         let mut paths = Vec::with_capacity(n_links);
         for l in 0..n_links {
             let path: Vec<(usize, usize, bool)> = model
                 .joint_path(LinkId(l))
                 .into_iter()
                 .filter_map(|j| {
-                    let joint = &model.joints[j.0];
+                    let joint = &model.joints()[j.0];
                     joint.dof.map(|d| {
                         let revolute = matches!(
                             joint.kind,
@@ -190,7 +190,7 @@ impl ClosingModel {
         let mut moves = vec![vec![false; n_links]; model.actuator_count()];
         for (l, path) in paths.iter().enumerate() {
             for &(dof, _, _) in path {
-                let drive = &model.coupling.drives[dof];
+                let drive = &model.coupling().drives[dof];
                 if drive.ratio != 0.0 {
                     moves[drive.actuator.0][l] = true;
                 }
@@ -245,7 +245,7 @@ pub fn close_hand(
         .zip(synergy.as_slice())
         .enumerate()
     {
-        let name = &model.actuators[a].name;
+        let name = &model.actuators()[a].name;
         if !(s.is_finite() && s >= 0.0) {
             return Err(PlanningError::invalid(
                 format!("synergy.{name}"),
@@ -266,7 +266,7 @@ pub fn close_hand(
     let n_geo = oracle.len();
     let links: Vec<usize> = (0..n_geo).map(|i| oracle.link(i).0).collect();
     let reach: Vec<f64> = (0..n_geo).map(|i| oracle.reach(i)).collect();
-    let n_links = model.links.len();
+    let n_links = model.links().len();
 
     let mut u = preshape.clone();
     let mut stops: Vec<Option<ActuatorStop>> = (0..n_act)
@@ -302,7 +302,7 @@ pub fn close_hand(
     {
         return Ok(Closing {
             status: ClosingStatus::PreshapePenetrates {
-                link: model.links[links[i]].name.clone(),
+                link: model.links()[links[i]].name.clone(),
                 depth: -d,
             },
             actuator_positions: u,
@@ -332,7 +332,7 @@ pub fn close_hand(
                 .find(|&i| dist[i] <= options.touch_tolerance && closing_model.moves[a][links[i]])
             {
                 stops[a] = Some(ActuatorStop::Touch {
-                    link: model.links[links[i]].name.clone(),
+                    link: model.links()[links[i]].name.clone(),
                 });
                 continue;
             }
@@ -354,7 +354,7 @@ pub fn close_hand(
             let o_l = origin(l);
             *speed = 0.0;
             for &(dof, child, revolute) in &closing_model.paths[l] {
-                let drive = &model.coupling.drives[dof];
+                let drive = &model.coupling().drives[dof];
                 let a = drive.actuator.0;
                 if stops[a].is_some() {
                     continue;
@@ -420,7 +420,7 @@ pub fn close_hand(
                         && trial_dist[i] < -options.penetration_tolerance
                 }) {
                     stops[a] = Some(ActuatorStop::Touch {
-                        link: model.links[links[i]].name.clone(),
+                        link: model.links()[links[i]].name.clone(),
                     });
                 }
             }
@@ -461,7 +461,7 @@ fn angular_rate(
         .iter()
         .filter(|(_, _, revolute)| *revolute)
         .map(|&(dof, _, _)| {
-            let drive = &model.coupling.drives[dof];
+            let drive = &model.coupling().drives[dof];
             if stops[drive.actuator.0].is_some() {
                 0.0
             } else {

@@ -443,7 +443,7 @@ pub fn fingertip_grasp(
         let target_h = sphere.center_h + t.direction_h.into_inner() * (sphere.radius + r);
         let mut free: Vec<ActuatorId> = Vec::new();
         for dof in model.dof_path(link) {
-            let a = model.coupling.drives[dof.0].actuator;
+            let a = model.coupling().drives[dof.0].actuator;
             if !solved[a.0] && !free.contains(&a) {
                 free.push(a);
             }
@@ -571,7 +571,7 @@ pub fn hand_load_of(
     jacobian: DMatrix<f64>,
 ) -> (Option<HandLoad>, Option<String>) {
     let mut actuators = Vec::with_capacity(model.actuator_count());
-    for a in &model.actuators {
+    for a in model.actuators() {
         match a.stall_torque {
             Some(s) if s.is_finite() && s > 0.0 => actuators.push(ActuatorLimit {
                 name: a.name.clone(),
@@ -591,7 +591,7 @@ pub fn hand_load_of(
     }
     let load = HandLoad {
         jacobian,
-        coupling: model.coupling.matrix(),
+        coupling: model.coupling().matrix(),
         actuators,
     };
     (Some(load), None)

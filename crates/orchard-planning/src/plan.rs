@@ -595,7 +595,7 @@ fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) ->
 }
 
 fn segment_check(ctx: &Context<'_>, contacts: &[TouchContact]) -> Option<PlanStatus> {
-    let fingers = &ctx.model.fingers;
+    let fingers = &ctx.model.fingers();
     let label = |c: &TouchContact| match c.finger {
         Some(f) => format!("{} {}", fingers[f].name, c.segment.name()),
         None => "palm".to_string(),
@@ -743,7 +743,7 @@ fn status_text<T: std::fmt::Display>(status: &T) -> String {
 
 fn contact_name(model: &HandModel, t: &TouchContact) -> String {
     match t.finger {
-        Some(f) => format!("{} {}", model.fingers[f].name, t.segment.name()),
+        Some(f) => format!("{} {}", model.fingers()[f].name, t.segment.name()),
         None => "palm".into(),
     }
 }
@@ -854,7 +854,7 @@ fn report(ctx: &Context<'_>, e: Evaluation, evaluations: usize, start: Instant) 
         .map(|(n, q)| (n.to_string(), *q))
         .collect();
     let actuators = model
-        .actuators
+        .actuators()
         .iter()
         .zip(e.closing.actuator_positions.as_slice())
         .map(|(a, u)| (a.name.clone(), *u))
@@ -880,8 +880,8 @@ fn report(ctx: &Context<'_>, e: Evaluation, evaluations: usize, start: Instant) 
                 [v.x, v.y, v.z]
             });
             PlannedContact {
-                link: model.links[t.link.0].name.clone(),
-                finger: t.finger.map(|f| model.fingers[f].name.clone()),
+                link: model.links()[t.link.0].name.clone(),
+                finger: t.finger.map(|f| model.fingers()[f].name.clone()),
                 segment: t.segment,
                 position_h: t.position_h.coords.into(),
                 normal_h: t.frame_h.n.into_inner().into(),

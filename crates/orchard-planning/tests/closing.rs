@@ -20,7 +20,7 @@ struct SphereOracle {
 impl SphereOracle {
     fn new(model: &HandModel, center: Point3<f64>, radius: f64) -> Self {
         let mut prims = Vec::new();
-        for (l, link) in model.links.iter().enumerate() {
+        for (l, link) in model.links().iter().enumerate() {
             for g in &link.collision {
                 if matches!(g, Geometry::Capsule(_) | Geometry::Box { .. }) {
                     prims.push((LinkId(l), g.clone()));
@@ -133,7 +133,7 @@ fn power_closing_on_a_sphere_stops_every_finger_on_touch_or_limit_without_penetr
     assert!(deepest >= -opts.penetration_tolerance - 1e-12, "{deepest}");
     let mut touched_fingers = 0;
     for (a, stop) in c.stops.iter().enumerate() {
-        let name = &model.actuators[a].name;
+        let name = &model.actuators()[a].name;
         match stop {
             ActuatorStop::Held => {
                 assert_eq!(synergy[a], 0.0);

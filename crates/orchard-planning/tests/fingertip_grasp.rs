@@ -192,13 +192,13 @@ fn optimal_forces_balance_weight_and_dynamic_loads_and_load_the_joints_by_virtua
         }
         // Actuator torques A^T tau, currents tau_u / k_t, safety factor stall / |tau_u|.
         let tau_u = model
-            .coupling
+            .coupling()
             .actuator_efforts(&orchard_model::JointVector::from_slice(tau));
         let mut asf = f64::INFINITY;
         for (k, act) in forces.actuators.iter().enumerate() {
-            assert_eq!(act.name, model.actuators[k].name);
+            assert_eq!(act.name, model.actuators()[k].name);
             assert!((act.torque - tau_u[k]).abs() < 1e-12);
-            let kt = model.actuators[k].torque_constant.unwrap();
+            let kt = model.actuators()[k].torque_constant.unwrap();
             assert!((act.current.unwrap() - tau_u[k] / kt).abs() < 1e-12);
             assert!(act.torque.abs() <= load_hand.actuators[k].stall_torque * (1.0 + 1e-9));
             if act.torque.abs() > 0.0 {

@@ -41,7 +41,7 @@ fn builtin_library_has_13_uniquely_named_gestures_that_validate_against_the_buil
             .validate_for(&model)
             .unwrap_or_else(|e| panic!("{}: {e}", g.name()));
         assert_eq!(r.preshape().len(), model.actuator_count());
-        assert_eq!(r.roles().len(), model.fingers.len());
+        assert_eq!(r.roles().len(), model.fingers().len());
         assert!(lib.object_class(g.object_class()).is_some());
     }
     assert_eq!(lib.validate_for(&model).unwrap().len(), 13);
@@ -168,13 +168,13 @@ fn every_table3_force_falls_on_a_segment_its_gesture_expects_to_touch() {
 fn preshapes_and_rest_postures_lie_within_every_joint_limit_through_the_coupling() {
     let lib = library();
     let model = orchard_hand();
-    let a = model.coupling.matrix();
+    let a = model.coupling().matrix();
     for g in lib.gestures() {
         let r = g.validate_for(&model).unwrap();
         // q = A u + offset, recomputed with the dense coupling matrix.
         let offsets = nalgebra::DVector::from_iterator(
             model.dof_count(),
-            model.coupling.drives.iter().map(|d| d.offset),
+            model.coupling().drives.iter().map(|d| d.offset),
         );
         let q = JointVector::from_dvector(&a * r.preshape().as_dvector() + offsets);
         assert!(model.within_limits(&q, 1e-12), "{}: {:?}", g.name(), q);
@@ -186,7 +186,7 @@ fn preshapes_and_rest_postures_lie_within_every_joint_limit_through_the_coupling
             );
         }
         // And each actuator within its own limits.
-        for (i, act) in model.actuators.iter().enumerate() {
+        for (i, act) in model.actuators().iter().enumerate() {
             let u = r.preshape()[i];
             assert!(act.limits.contains(u, 1e-12), "{}: {}", g.name(), act.name);
         }
@@ -242,7 +242,7 @@ fn the_synergy_moves_the_coupled_swings_only_together_through_their_actuator() {
     let model = orchard_hand();
     let index = model.dof_id("index_swing").unwrap().0;
     let ring = model.dof_id("ring_swing").unwrap().0;
-    let a = model.coupling.matrix();
+    let a = model.coupling().matrix();
     // A synergy that opens the swing: the resolution goes through the coupling matrix, so the
     // two joints move by the same amount in opposite senses (ratios -1 and +1), never alone.
     let text = edit(
@@ -355,7 +355,7 @@ fn no_two_fingers_overlap_at_any_preshape() {
     let mut data = KinematicsData::new(&model);
     let finger_of = |link: &str| {
         model
-            .fingers
+            .fingers()
             .iter()
             .position(|f| link.starts_with(&format!("{}_", f.name)))
     };
@@ -442,7 +442,7 @@ fn an_unknown_actuator_is_located_and_lists_the_hands_actuators() {
         msg.starts_with("gestures.toml: gesture \"three_finger_pinch\": preshape_deg.index_mpc: unknown actuator"),
         "{msg}"
     );
-    for a in &model.actuators {
+    for a in model.actuators() {
         assert!(msg.contains(&a.name), "{msg}");
     }
 }
@@ -673,7 +673,7 @@ fn capsules_h(
     data: &KinematicsData,
 ) -> Vec<(String, Point3<f64>, Point3<f64>, f64)> {
     let mut out = Vec::new();
-    for (i, link) in model.links.iter().enumerate() {
+    for (i, link) in model.links().iter().enumerate() {
         let pose = data.hand_from(orchard_model::LinkId(i));
         for g in &link.collision {
             if let Geometry::Capsule(c) = g {

@@ -169,7 +169,7 @@ pub fn render_one(
     s.push('\n');
     s.push_str(&t.render());
     let mut t = Table::new(["actuator", "start_deg", "part", "synergy"]);
-    for (i, a) in model.actuators.iter().enumerate() {
+    for (i, a) in model.actuators().iter().enumerate() {
         let in_preshape = g.preshape().iter().any(|p| p.actuator == a.name);
         t.row([
             a.name.clone(),

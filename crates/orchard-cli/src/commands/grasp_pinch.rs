@@ -79,7 +79,8 @@ pub fn compute(args: &PinchArgs) -> anyhow::Result<PinchReport> {
         .ok_or_else(|| {
             bad_input(format!(
                 "model '{}': the pinch needs a '{}' finger with a pad radius",
-                model.name, layout.thumb
+                model.name(),
+                layout.thumb
             ))
         })?;
     let sphere = Sphere {
@@ -104,7 +105,7 @@ pub fn compute(args: &PinchArgs) -> anyhow::Result<PinchReport> {
         .map(|(i, n)| (n.to_string(), grasp.joint_positions[i]))
         .collect();
     let actuator_configuration = model
-        .actuators
+        .actuators()
         .iter()
         .enumerate()
         .map(|(i, a)| (a.name.clone(), grasp.actuator_positions[i]))

@@ -91,7 +91,7 @@ fn finite(x: f64) -> Option<f64> {
 pub fn summarize(model: &HandModel) -> ModelSummary {
     let link_name = |id: orchard_model::LinkId| model.links()[id.0].name.clone();
     let joints = model
-        .joints
+        .joints()
         .iter()
         .map(|j| {
             let drive = j.dof.map(|d| model.coupling().drives[d.0]);
@@ -118,7 +118,7 @@ pub fn summarize(model: &HandModel) -> ModelSummary {
         })
         .collect();
     let actuators: Vec<ActuatorSummary> = model
-        .actuators
+        .actuators()
         .iter()
         .enumerate()
         .map(|(i, a)| ActuatorSummary {
@@ -128,19 +128,19 @@ pub fn summarize(model: &HandModel) -> ModelSummary {
             stall_torque_nm: a.stall_torque,
             current_limit_a: a.current_limit,
             joints: model
-                .coupling
+                .coupling()
                 .dofs_of(orchard_model::ActuatorId(i))
                 .map(|d| model.dof_joint(d).name.clone())
                 .collect(),
         })
         .collect();
     let couplings = model
-        .actuators
+        .actuators()
         .iter()
         .enumerate()
         .filter_map(|(i, a)| {
             let driven: Vec<(String, f64, f64)> = model
-                .coupling
+                .coupling()
                 .dofs_of(orchard_model::ActuatorId(i))
                 .map(|d| {
                     let drive = model.coupling().drives[d.0];
@@ -154,7 +154,7 @@ pub fn summarize(model: &HandModel) -> ModelSummary {
         })
         .collect();
     let fingers = model
-        .fingers
+        .fingers()
         .iter()
         .map(|f| FingerSummary {
             name: f.name.clone(),

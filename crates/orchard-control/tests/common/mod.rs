@@ -46,7 +46,7 @@ pub fn plant_constants(
     p: &ControlParams,
     actuator: usize,
 ) -> (f64, f64, f64, f64, f64) {
-    let act = &model.actuators[actuator];
+    let act = &model.actuators()[actuator];
     let ap = p.for_actuator(&act.name);
     let m = &p.motors[&ap.motor];
     let kt_out = act.torque_constant.unwrap();
@@ -67,7 +67,7 @@ pub fn constant(model: &HandModel, value: f64) -> ActuatorVector {
 pub fn mid_range(model: &HandModel) -> ActuatorVector {
     ActuatorVector::from_vec(
         model
-            .actuators
+            .actuators()
             .iter()
             .map(|a| 0.5 * (a.limits.lower + a.limits.upper))
             .collect(),

@@ -569,6 +569,7 @@ pub(crate) fn build(parts: ModelParts, source: ModelSource) -> Result<HandModel,
         },
         fingers: out_fingers,
         warnings,
+        stamp: crate::model::ModelStamp::fresh(),
     })
 }
 

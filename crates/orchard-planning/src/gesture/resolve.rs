@@ -99,15 +99,15 @@ impl Gesture {
         let bad = |field: &str, msg: String| GestureError::invalid(&self.origin, &el, field, msg);
 
         // Fingers: every finger of the hand has exactly one entry.
-        let mut roles: Vec<Option<GestureRole>> = vec![None; model.fingers.len()];
+        let mut roles: Vec<Option<GestureRole>> = vec![None; model.fingers().len()];
         let mut expected_segments = Vec::new();
         for (i, f) in self.fingers.iter().enumerate() {
-            let Some(index) = model.fingers.iter().position(|mf| mf.name == f.finger) else {
+            let Some(index) = model.fingers().iter().position(|mf| mf.name == f.finger) else {
                 return Err(bad(
                     &format!("fingers[{i}].finger"),
                     format!(
                         "the hand '{}' has no finger \"{}\" (its fingers: {})",
-                        model.name,
+                        model.name(),
                         f.finger,
                         finger_names(model)
                     ),
@@ -120,7 +120,7 @@ impl Gesture {
             }));
         }
         let mut missing = model
-            .fingers
+            .fingers()
             .iter()
             .zip(&roles)
             .filter(|(_, r)| r.is_none())
@@ -149,14 +149,17 @@ impl Gesture {
 
         // Which fingers each actuator drives (through the coupling).
         let finger_of_joint = |joint: orchard_model::JointId| {
-            model.fingers.iter().position(|f| f.joints.contains(&joint))
+            model
+                .fingers()
+                .iter()
+                .position(|f| f.joints.contains(&joint))
         };
         let driven: Vec<BTreeSet<usize>> = (0..model.actuator_count())
             .map(|a| {
                 model
-                    .coupling
+                    .coupling()
                     .dofs_of(ActuatorId(a))
-                    .filter_map(|d| finger_of_joint(model.dofs[d.0]))
+                    .filter_map(|d| finger_of_joint(model.dofs()[d.0]))
                     .collect()
             })
             .collect();
@@ -193,7 +196,7 @@ impl Gesture {
             }
         }
         if let Some(a) = angle_of.iter().position(Option::is_none) {
-            let name = &model.actuators[a].name;
+            let name = &model.actuators()[a].name;
             let table = if driven[a].iter().any(|&f| roles[f].is_involved()) {
                 "preshape_deg"
             } else {
@@ -217,7 +220,7 @@ impl Gesture {
         synergy.as_mut_slice().iter_mut().for_each(|v| *v /= max);
 
         let preshape_joints = model.joints_from_actuators(&preshape);
-        let synergy_joints = model.coupling.joint_velocities(&synergy);
+        let synergy_joints = model.coupling().joint_velocities(&synergy);
         Ok(ResolvedGesture {
             gesture: self.clone(),
             preshape,
@@ -233,7 +236,7 @@ impl Gesture {
 
 fn finger_names(model: &HandModel) -> String {
     model
-        .fingers
+        .fingers()
         .iter()
         .map(|f| f.name.as_str())
         .collect::<Vec<_>>()
@@ -246,7 +249,7 @@ fn names_of(model: &HandModel, fingers: &BTreeSet<usize>) -> String {
     }
     fingers
         .iter()
-        .map(|&f| model.fingers[f].name.as_str())
+        .map(|&f| model.fingers()[f].name.as_str())
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -257,10 +260,10 @@ fn actuator_id(model: &HandModel, name: &str) -> Result<ActuatorId, String> {
         return Ok(id);
     }
     if let Some(dof) = model.dof_id(name) {
-        let drive = &model.coupling.drives[dof.0];
-        let actuator = &model.actuators[drive.actuator.0].name;
+        let drive = &model.coupling().drives[dof.0];
+        let actuator = &model.actuators()[drive.actuator.0].name;
         let shared: Vec<&str> = model
-            .coupling
+            .coupling()
             .dofs_of(drive.actuator)
             .map(|d| model.dof_joint(d).name.as_str())
             .collect();
@@ -272,9 +275,9 @@ fn actuator_id(model: &HandModel, name: &str) -> Result<ActuatorId, String> {
     }
     Err(format!(
         "unknown actuator \"{name}\" (the hand '{}' has: {})",
-        model.name,
+        model.name(),
         model
-            .actuators
+            .actuators()
             .iter()
             .map(|a| a.name.as_str())
             .collect::<Vec<_>>()
@@ -290,7 +293,7 @@ fn check_limits(model: &HandModel, id: ActuatorId, angle: f64) -> Result<(), Str
         let r = (d * 1e6).round() / 1e6;
         format!("{r}")
     };
-    let lim = model.actuators[id.0].limits;
+    let lim = model.actuators()[id.0].limits;
     if angle > lim.upper + LIMIT_TOL {
         return Err(format!(
             "{} deg is above the actuator's upper limit {} deg",
@@ -305,8 +308,8 @@ fn check_limits(model: &HandModel, id: ActuatorId, angle: f64) -> Result<(), Str
             deg(lim.lower)
         ));
     }
-    for dof in model.coupling.dofs_of(id) {
-        let drive = &model.coupling.drives[dof.0];
+    for dof in model.coupling().dofs_of(id) {
+        let drive = &model.coupling().drives[dof.0];
         let q = drive.ratio * angle + drive.offset;
         let joint = model.dof_joint(dof);
         if !joint.limits.contains(q, LIMIT_TOL) {
