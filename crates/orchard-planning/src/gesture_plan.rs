@@ -27,17 +27,6 @@ use crate::gesture::{GestureLibrary, ResolvedGesture};
 use crate::plan::{plan_grasp, GraspPlan, PlanOptions, PlanTarget};
 use crate::PlanningError;
 
-fn segment_of(s: crate::gesture::Segment) -> Segment {
-    match s.name() {
-        "fingertip" => Segment::Fingertip,
-        "distal" => Segment::Distal,
-        "middle" => Segment::Middle,
-        "proximal" => Segment::Proximal,
-        "knuckle" => Segment::Knuckle,
-        _ => Segment::Palm,
-    }
-}
-
 /// The unit long axis of a shape in its own frame (see the module docs).
 pub fn long_axis(shape: &Shape) -> Vector3<f64> {
     let argmax = |v: &Vector3<f64>| {
@@ -87,7 +76,7 @@ pub fn plan_target(
             .expected_segments()
             .iter()
             .filter(|e| e.finger == Some(*f))
-            .map(|e| segment_of(e.segment))
+            .map(|e| e.segment)
             .collect();
         if !segments.is_empty() {
             required.push((*f, segments));

@@ -101,22 +101,13 @@ impl GestureRole {
     }
 }
 
-named_enum! {
-    /// A contact segment of the hand. The labels are those of the hand's collision geometry:
-    /// `palm`; per finger `knuckle`, `proximal`, `middle`, `distal` (the links `f_knuckle`,
-    /// `f_proximal`, `f_middle`, `f_distal` of the model) and `fingertip` (the pad around the
-    /// fingertip point, at the end of the distal link). For the thumb the model's links play the
-    /// anatomical roles CMC (`proximal`), MCP (`middle`, the anatomical proximal phalanx) and IP
-    /// (`distal`).
-    Segment {
-        Palm => "palm",
-        Knuckle => "knuckle",
-        Proximal => "proximal",
-        Middle => "middle",
-        Distal => "distal",
-        Fingertip => "fingertip",
-    }
-}
+/// A contact segment of the hand: the hand collision geometry's own type
+/// ([`orchard_geometry::Segment`], one home for the concept). The labels: `palm`; per finger
+/// `knuckle`, `proximal`, `middle`, `distal` (the links `f_knuckle`, `f_proximal`, `f_middle`,
+/// `f_distal` of the model) and `fingertip` (the pad around the fingertip point, at the end of
+/// the distal link). For the thumb the model's links play the anatomical roles CMC (`proximal`),
+/// MCP (`middle`, the anatomical proximal phalanx) and IP (`distal`).
+pub use orchard_geometry::Segment;
 
 named_enum! {
     /// The suggested working orientation of the palm, i.e. the direction of gravity in H
