@@ -102,6 +102,9 @@ pub enum ClosingStatus {
     PreshapePenetrates { link: String, depth: f64 },
     /// `max_steps` steps were not enough.
     StepLimit,
+    /// The closing was never started (a candidate rejected before it, e.g. bad input to
+    /// [`close_hand`]); `reason` says why.
+    NotStarted { reason: String },
 }
 
 impl std::fmt::Display for ClosingStatus {
@@ -114,6 +117,9 @@ impl std::fmt::Display for ClosingStatus {
                 depth * 1e3
             ),
             ClosingStatus::StepLimit => write!(f, "the closing did not end within its step limit"),
+            ClosingStatus::NotStarted { reason } => {
+                write!(f, "the closing did not start: {reason}")
+            }
         }
     }
 }
@@ -139,13 +145,16 @@ pub struct Closing {
 }
 
 impl Closing {
-    /// A closing that never started (for reports of candidates rejected before it).
-    pub fn empty(model: &HandModel) -> Self {
+    /// A closing that never started (for reports of candidates rejected before it): status
+    /// [`ClosingStatus::NotStarted`] with `reason`, no stops, every position 0.
+    pub fn empty(model: &HandModel, reason: impl Into<String>) -> Self {
         Closing {
-            status: ClosingStatus::StepLimit,
+            status: ClosingStatus::NotStarted {
+                reason: reason.into(),
+            },
             actuator_positions: model.zero_actuators(),
             joint_positions: model.zero_joints(),
-            stops: vec![ActuatorStop::Moving; model.actuator_count()],
+            stops: Vec::new(),
             distances: Vec::new(),
             touching: Vec::new(),
             steps: 0,

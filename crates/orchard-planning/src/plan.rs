@@ -497,14 +497,9 @@ fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) ->
     ) {
         Ok(c) => c,
         Err(e) => {
-            let c = Closing::empty(model);
-            return fail(
-                PlanStatus::Unreachable {
-                    reason: format!("closing failed: {e}"),
-                },
-                c,
-                Vec::new(),
-            );
+            let reason = format!("closing failed: {e}");
+            let c = Closing::empty(model, reason.clone());
+            return fail(PlanStatus::Unreachable { reason }, c, Vec::new());
         }
     };
     match &closing.status {
