@@ -43,6 +43,7 @@ pub mod fingertip_grasp;
 pub mod gesture;
 pub mod gesture_plan;
 pub mod hand_object;
+pub mod joint_stiffness;
 pub mod paper;
 pub mod plan;
 pub mod search;

@@ -21,7 +21,8 @@
 //!    pressure, or a held grip that slips under one of the paper's 1.8 m/s² accelerations
 //!    (`infeasible`, with the reason).
 //! 5. **Score** ([`PlanObjective`]): by default the least cone margin (N) of the static grip
-//!    held through the six 1.8 m/s² cases (through the grasp stiffness: the hand does not
+//!    held through the six 1.8 m/s² cases (through the grasp stiffness of the contacts and,
+//!    by default, the joint servos of the control crate, [`JointStiffness`]: the hand does not
 //!    re-plan during the move), ties broken by epsilon_L1. A failing candidate ranks below any
 //!    stable one, and failures rank among themselves by how far they got (the order above).
 //!
@@ -54,6 +55,7 @@ use crate::closing::{
 };
 use crate::fingertip_analysis::{dynamic_test_accelerations, DYNAMIC_TEST_ACCELERATION};
 use crate::hand_object::{touch_contacts, GeometryOracle, HandSurface, TouchContact};
+pub use crate::joint_stiffness::JointStiffness;
 use crate::search::{search, SearchOptions};
 use crate::PlanningError;
 
@@ -106,8 +108,9 @@ pub struct PlanOptions {
     pub hand_surface: HandSurface,
     /// Acceleration of the paper's dynamic test, m/s² (section 5.1: 1.8).
     pub dynamic_acceleration: f64,
-    /// Joint servo stiffness, N m/rad, per DOF (`None`: rigid joints).
-    pub joint_stiffness: Option<f64>,
+    /// The joint stiffness of the grasp stiffness behind the held grip (default: the servo
+    /// stiffness of the joint control, [`JointStiffness::Servo`]).
+    pub joint_stiffness: JointStiffness,
     pub objective: PlanObjective,
     /// Settings of the final analysis (the candidates' light analysis uses the same ones with
     /// the quality, minimum friction and linearised check left out).
@@ -127,7 +130,7 @@ impl Default for PlanOptions {
             rotation_range_rad: 10f64.to_radians(),
             hand_surface: HandSurface::default(),
             dynamic_acceleration: DYNAMIC_TEST_ACCELERATION,
-            joint_stiffness: None,
+            joint_stiffness: JointStiffness::Servo,
             objective: PlanObjective::DynamicMargin,
             analysis: AnalysisOptions {
                 contact_limits: ContactLimits::FOLLOW_FORCE,
@@ -306,6 +309,8 @@ struct Context<'a> {
     allowable: Option<f64>,
     rolling_factor: f64,
     light: AnalysisOptions,
+    /// Joint stiffness per DOF, N m/rad (`None`: rigid).
+    joint_stiffness: Option<Vec<f64>>,
     /// Link placements at the preshape (the palm placement rule reads them for every
     /// candidate).
     preshape_hand_from_link: Vec<Isometry3<f64>>,
@@ -416,6 +421,7 @@ pub fn plan_grasp(
             parts: AnalysisParts::FORCES_ONLY,
             ..options.analysis
         },
+        joint_stiffness: options.joint_stiffness.per_dof(model)?,
         preshape_hand_from_link: preshape_kin.hand_from_link,
     };
     let symmetric = matches!(shape, Shape::Sphere { .. });
@@ -699,9 +705,9 @@ fn build_problem(
         problem = problem
             .with_hand(hand)
             .map_err(|e| PlanningError::invalid("grasp problem", e.to_string()))?;
-        if let Some(k) = ctx.options.joint_stiffness {
+        if let Some(k) = &ctx.joint_stiffness {
             problem = problem
-                .with_joint_stiffness(vec![k; ctx.model.dof_count()])
+                .with_joint_stiffness(k.clone())
                 .map_err(|e| PlanningError::invalid("grasp problem", e.to_string()))?;
         }
     }
