@@ -8,7 +8,7 @@ use orchard_model::builtin::orchard_hand;
 use orchard_object::builtin_object;
 use orchard_planning::gesture::GestureLibrary;
 use orchard_planning::gesture_plan::{plan_gesture, plan_table2};
-use orchard_planning::plan::{GraspPlan, PlanOptions, PlanStatus};
+use orchard_planning::plan::{GraspPlan, JointStiffness, PlanOptions, PlanStatus};
 
 fn plan(gesture: &str, object: &str) -> GraspPlan {
     let model = orchard_hand();
@@ -145,5 +145,94 @@ fn unknown_gesture_names_are_errors_listing_the_known_ones() {
     assert!(
         e.contains("no_such_gesture") && e.contains("two_finger_pinch"),
         "{e}"
+    );
+}
+
+/// Issue 8, section 4: the four-finger enveloping grasp of the navel orange (ellipsoid 79 x 71
+/// mm, 234 g) touches at least eight segments, the palm among them, and no link penetrates the
+/// orange by more than the closing's 0.1 mm (re-checked from scratch at the planned pose).
+#[test]
+fn the_four_finger_enveloping_grasp_of_the_navel_orange_touches_eight_segments_and_the_palm() {
+    let p = plan("four_finger_grasp", "navel_orange");
+    let mut segments: Vec<(Option<String>, Segment)> = p
+        .contacts
+        .iter()
+        .map(|c| (c.finger.clone(), c.segment))
+        .collect();
+    segments.sort();
+    segments.dedup();
+    assert!(segments.len() >= 8, "{}: {segments:?}", p.status);
+    assert!(
+        segments
+            .iter()
+            .any(|(f, s)| f.is_none() && *s == Segment::Palm),
+        "{segments:?}"
+    );
+    // Every contact is on the orange's surface to within the touch band.
+    for c in &p.contacts {
+        assert!(c.gap.abs() <= 5e-4 + 1e-12, "{c:?}");
+    }
+    let d = deepest_penetration(&p, "navel_orange");
+    assert!(d >= -1e-4 - 1e-9, "penetration {d} m");
+}
+
+/// The default joint stiffness is the servo stiffness of the control crate: with the gains of
+/// data/control.toml (Kp 40 V/rad) and the N20 data (k_t_out 0.3 N m/A, R = 6 V / 0.5 A = 12
+/// ohm), Kp k_t_out / R = 1.0 N m/rad at every DOF (the coupled swings too: one actuator with
+/// ratios -1 and +1 gives 1 / C_q[i][i] = k_u).
+#[test]
+fn the_default_joint_stiffness_is_the_servo_stiffness_of_the_pid_gains() {
+    let model = orchard_hand();
+    let options = PlanOptions::default();
+    assert_eq!(options.joint_stiffness, JointStiffness::Servo);
+    let k = options.joint_stiffness.per_dof(&model).unwrap().unwrap();
+    assert_eq!(k.len(), model.dof_count());
+    for (i, k) in k.iter().enumerate() {
+        assert!((k - 40.0 * 0.3 / 12.0).abs() < 1e-9, "dof {i}: {k}");
+    }
+    assert_eq!(JointStiffness::Rigid.per_dof(&model).unwrap(), None);
+    let e = JointStiffness::Uniform { n_m_per_rad: -1.0 }
+        .per_dof(&model)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("joint_stiffness"), "{e}");
+}
+
+/// The dynamic test goes through the grasp stiffness with the servo compliance: the held grip's
+/// margins under the 1.8 m/s² cases differ from those of rigid joints (compliant joints shift
+/// the load between the contacts), while the static grip under the weight alone is the same.
+#[test]
+fn servo_compliance_changes_the_held_grip_of_the_dynamic_test() {
+    let model = orchard_hand();
+    let lib = GestureLibrary::builtin();
+    let object = builtin_object("cherry_tomato_26").unwrap();
+    // One placement (no search), so that the pose and the contacts are the same and only the
+    // joint stiffness differs.
+    let mut fixed = PlanOptions::default();
+    fixed.search.samples = 0;
+    fixed.search.refine_rounds = 0;
+    let rigid_fixed = PlanOptions {
+        joint_stiffness: JointStiffness::Rigid,
+        ..fixed.clone()
+    };
+    let a = plan_gesture(&model, &lib, "two_finger_pinch", &object, &fixed).unwrap();
+    let b = plan_gesture(&model, &lib, "two_finger_pinch", &object, &rigid_fixed).unwrap();
+    assert_eq!(a.configuration, b.configuration);
+    assert_eq!(a.contacts.len(), b.contacts.len());
+    for (ca, cb) in a.contacts.iter().zip(&b.contacts) {
+        let (fa, fb) = (ca.normal_force.unwrap(), cb.normal_force.unwrap());
+        assert!((fa - fb).abs() <= 1e-6 * fa.abs().max(1e-3), "{fa} vs {fb}");
+    }
+    let margins = |p: &GraspPlan| -> Vec<f64> {
+        p.load_cases
+            .iter()
+            .map(|c| c.least_cone_margin.unwrap())
+            .collect()
+    };
+    let (ma, mb) = (margins(&a), margins(&b));
+    assert_eq!(ma.len(), 6);
+    assert!(
+        ma.iter().zip(&mb).any(|(x, y)| (x - y).abs() > 1e-6),
+        "servo {ma:?} vs rigid {mb:?}"
     );
 }
