@@ -6,7 +6,11 @@
 //!    ([`PlanTarget::nominal_hand_from_object`]); the search ([`crate::search`]) then tries
 //!    small rigid offsets of it (translations within `offset_range_m`, rotations within
 //!    `rotation_range_rad`, both in H about the object's centre; no rotation for a sphere),
-//!    deterministic for a seed and evaluated in parallel.
+//!    deterministic for a seed and evaluated in parallel. Every candidate is then moved onto
+//!    the parts of the hand that do not move while the fingers close, because contacts there
+//!    can only come from the placement: onto the palm for a gesture that needs the palm, and
+//!    onto every still finger (one the synergy does not move) that must touch, along the
+//!    normal of its nearest expected segment at the preshape.
 //! 2. **Closing** ([`crate::closing`]): from the gesture's preshape along its synergy until the
 //!    links touch (penetration at most 0.1 mm), joint limits and the coupled swing respected.
 //! 3. **Contacts** ([`crate::hand_object`]): every hand geometry object within `touch_band` of
@@ -311,6 +315,9 @@ struct Context<'a> {
     light: AnalysisOptions,
     /// Joint stiffness per DOF, N m/rad (`None`: rigid).
     joint_stiffness: Option<Vec<f64>>,
+    /// Per still finger expected to touch (no actuator of the synergy moves any of its links):
+    /// its geometry objects on the expected segments.
+    still_objects: Vec<Vec<usize>>,
     /// Link placements at the preshape (the palm placement rule reads them for every
     /// candidate).
     preshape_hand_from_link: Vec<Isometry3<f64>>,
@@ -422,6 +429,7 @@ pub fn plan_grasp(
             ..options.analysis
         },
         joint_stiffness: options.joint_stiffness.per_dof(model)?,
+        still_objects: still_finger_objects(model, geometry, target)?,
         preshape_hand_from_link: preshape_kin.hand_from_link,
     };
     let symmetric = matches!(shape, Shape::Sphere { .. });
@@ -449,15 +457,69 @@ pub fn plan_grasp(
     Ok(report(&ctx, best, result.evaluations + 1, start))
 }
 
-/// For a gesture that holds the object against the palm: the placement moved along the palm's
-/// normal until the object touches the palm (the palm does not move while the fingers close,
-/// so a palm contact can only come from the placement).
-fn onto_palm(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>) -> Isometry3<f64> {
+/// The geometry objects, on their expected segments, of every finger that must touch but that
+/// the synergy does not move (a side stop such as the palm grasp's adducted thumb).
+fn still_finger_objects(
+    model: &HandModel,
+    geometry: &GeometryModel,
+    target: &PlanTarget,
+) -> Result<Vec<Vec<usize>>, PlanningError> {
+    let closing_model = ClosingModel::new(model)?;
+    let moving = |link| {
+        (0..model.actuator_count()).any(|a| target.synergy[a] > 0.0 && closing_model.moves(a, link))
+    };
+    let mut out = Vec::new();
+    for (f, segments) in &target.required {
+        let objects: Vec<usize> = geometry
+            .objects()
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| o.finger == Some(*f))
+            .map(|(i, _)| i)
+            .collect();
+        if objects.iter().any(|&i| moving(geometry.objects()[i].link)) {
+            continue;
+        }
+        let expected: Vec<usize> = objects
+            .into_iter()
+            .filter(|&i| segments.contains(&geometry.objects()[i].segment))
+            .collect();
+        if !expected.is_empty() {
+            out.push(expected);
+        }
+    }
+    Ok(out)
+}
+
+/// The placement rules that read the hand at its preshape. The palm and a still finger do not
+/// move while the fingers close, so their contacts can only come from the placement: for a
+/// gesture that holds the object against the palm, the object moves along the palm's normal
+/// until it touches the palm; for every still finger expected to touch, along that finger's
+/// normal until it touches it (then onto the palm again, twice, so that both hold within the
+/// touch band when the normals are not orthogonal).
+fn place(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>) -> Isometry3<f64> {
+    let mut pose = *hand_from_object;
+    let palm = ctx.target.palm_contact;
+    if palm {
+        pose = onto(ctx, &pose, ctx.geometry.palm_objects());
+    }
+    for _ in 0..2 {
+        for still in &ctx.still_objects {
+            pose = onto(ctx, &pose, still);
+            if palm {
+                pose = onto(ctx, &pose, ctx.geometry.palm_objects());
+            }
+        }
+    }
+    pose
+}
+
+/// The placement moved along the normal of the nearest of `objects` (hand geometry at the
+/// preshape) until the object is within half the touch band of it.
+fn onto(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, objects: &[usize]) -> Isometry3<f64> {
     let mut oracle = GeometryOracle::new(ctx.geometry, &ctx.object_geometry, *hand_from_object);
     ProximityOracle::update(&mut oracle, &ctx.preshape_hand_from_link);
-    let nearest = ctx
-        .geometry
-        .palm_objects()
+    let nearest = objects
         .iter()
         .map(|&i| oracle.proximity(i))
         .min_by(|a, b| a.distance().total_cmp(&b.distance()));
@@ -473,13 +535,8 @@ fn onto_palm(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>) -> Isometry3<
 }
 
 fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) -> Evaluation {
-    let placed;
-    let hand_from_object = if ctx.target.palm_contact {
-        placed = onto_palm(ctx, hand_from_object);
-        &placed
-    } else {
-        hand_from_object
-    };
+    let placed = place(ctx, hand_from_object);
+    let hand_from_object = &placed;
     let fail = |status: PlanStatus, closing: Closing, contacts: Vec<TouchContact>| Evaluation {
         status,
         score: f64::NEG_INFINITY,
