@@ -60,8 +60,14 @@ fn a_two_finger_pinch_of_the_cherry_tomato_touches_both_pads_without_penetrating
     assert!(d >= -1e-4 - 1e-9, "penetration {d} m");
 }
 
-/// The issue's target pattern. Not yet met: groups c-f, h and i end short of `stable` with the
-/// current gesture data (see the printed summary); kept as the open target.
+/// The issue's target pattern (fast: about 25 s in the test profile for the nine plans). Not yet
+/// met: groups c-f, h and i end short of `stable` with the current gesture data, each with its
+/// reason (c, h: the thumb, abducted 60 deg, flexes toward the wrist and reaches its limits
+/// without touching; d: the held grip slips under +x_h 1.8 m/s^2, also with the servo
+/// compliance; e: thumb_mcp would need about 4 times its stall torque; f: every expected segment
+/// touches but the held grip slips, its finger contacts carrying no preload; i: middle and ring
+/// touch only with the fingertip; docs/gestures.md, "What the grasp synthesis finds");
+/// kept as the open target. Run with `cargo test -p orchard-planning --test synthesis -- --ignored`.
 #[test]
 #[ignore = "open target of the objects/gestures issue: c-f, h, i do not plan to stable yet"]
 fn table2_pattern_eight_groups_stable_and_the_branch_fails() {
@@ -116,6 +122,17 @@ fn the_pinches_of_table2_groups_a_and_b_plan_stable_and_the_branch_g_does_not() 
     }
     let g = plan("branch_grasp", "branch_8");
     assert!(!g.status.is_stable(), "{}", g.status);
+    // For a reason of geometry or joint range, like the paper's 0/3, not a mechanics verdict.
+    assert!(
+        matches!(
+            g.status,
+            PlanStatus::Collision { .. }
+                | PlanStatus::InsufficientContact { .. }
+                | PlanStatus::Unreachable { .. }
+        ),
+        "{}",
+        g.status
+    );
 }
 
 #[test]
@@ -126,6 +143,49 @@ fn plans_are_deterministic_for_a_seed() {
     assert_eq!(a.object_position_h, b.object_position_h);
     assert_eq!(a.status, b.status);
     assert_eq!(a.evaluations, b.evaluations);
+}
+
+#[test]
+fn plans_with_another_seed_are_deterministic_too() {
+    let model = orchard_hand();
+    let lib = GestureLibrary::builtin();
+    let object = builtin_object("cherry_tomato_26").unwrap();
+    let mut options = PlanOptions::default();
+    options.search.seed = 7;
+    let a = plan_gesture(&model, &lib, "two_finger_pinch", &object, &options).unwrap();
+    let b = plan_gesture(&model, &lib, "two_finger_pinch", &object, &options).unwrap();
+    assert_eq!(a.configuration, b.configuration);
+    assert_eq!(a.object_position_h, b.object_position_h);
+    assert_eq!(a.status, b.status);
+    assert_eq!(a.dynamic_margin, b.dynamic_margin);
+    assert_eq!(a.evaluations, b.evaluations);
+}
+
+/// The palm grasp (Table 2 f) holds the fruit on the palm against the adducted thumb, a still
+/// side stop: the placement moves the fruit onto it, so the thumb touches with one of its
+/// expected segments (middle or proximal) and the palm touches, with no link penetrating the
+/// fruit by more than 0.1 mm (re-checked from scratch).
+#[test]
+fn the_palm_grasp_puts_the_fruit_against_the_still_thumb_and_the_palm() {
+    let p = plan("palm_grasp", "small_citrus_58");
+    let thumb = p.contacts.iter().any(|c| {
+        c.finger.as_deref() == Some("thumb")
+            && matches!(c.segment, Segment::Middle | Segment::Proximal)
+    });
+    let palm = p.contacts.iter().any(|c| c.finger.is_none());
+    assert!(thumb && palm, "{}: {:?}", p.status, p.contacts);
+    assert!(
+        !matches!(
+            p.status,
+            PlanStatus::InsufficientContact { .. }
+                | PlanStatus::Collision { .. }
+                | PlanStatus::Unreachable { .. }
+        ),
+        "{}",
+        p.status
+    );
+    let d = deepest_penetration(&p, "small_citrus_58");
+    assert!(d >= -1e-4 - 1e-9, "penetration {d} m");
 }
 
 #[test]
