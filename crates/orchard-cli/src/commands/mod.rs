@@ -15,6 +15,7 @@ pub mod ik;
 pub mod kapandji;
 pub mod model;
 pub mod objects;
+pub mod view;
 pub mod workspace;
 
 /// Grasp analysis for the orchard dexterous hand (and other hands given as TOML or URDF).
@@ -52,6 +53,9 @@ pub enum Command {
     Objects(objects::ObjectsArgs),
     /// The orchard gestures (13, paper Figure 1 reconstructed) and the Table 2 groups.
     Gestures(gestures::GesturesArgs),
+    /// The 3-D viewer: the hand (at rest, at --config, or holding --gesture on --object) in a
+    /// self-contained web page, served on 127.0.0.1 or written with --out FILE.html.
+    View(view::ViewArgs),
 }
 
 /// The command-line parser: [`Cli`] with every option that takes a value accepting a negative
@@ -86,5 +90,6 @@ pub fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Grasp(a) => grasp::run(a, out),
         Command::Objects(a) => objects::run(a, out),
         Command::Gestures(a) => gestures::run(a, out),
+        Command::View(a) => view::run(a, out),
     }
 }
