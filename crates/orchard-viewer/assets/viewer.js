@@ -244,8 +244,6 @@ if (data.object) {
 // puts them in the pass after the translucent object, in their render order.
 const contactMaterial = new THREE.MeshBasicMaterial({ color: COLOURS.contact, depthTest: false, transparent: true });
 const arrowMaterial = new THREE.MeshBasicMaterial({ color: COLOURS.arrow, depthTest: false, transparent: true });
-layers.contacts.renderOrder = 11;
-layers.arrows.renderOrder = 10;
 const coneMaterial = new THREE.MeshLambertMaterial({ color: COLOURS.cone, transparent: true, opacity: 0.4, side: THREE.DoubleSide, depthWrite: false });
 const display = data.display;
 let arrows = 0;
@@ -255,6 +253,7 @@ for (const c of data.contacts) {
   const n = vec(c.normal_h).normalize();
   const dot = new THREE.Mesh(new THREE.SphereGeometry(display.contact_radius_m, 12, 8), contactMaterial);
   dot.position.copy(p);
+  dot.renderOrder = 11;
   layers.contacts.add(dot);
   if (c.force_h && display.force_scale_m_per_n > 0) {
     // The force on the object, drawn from the contact point into the (translucent) object.
@@ -268,6 +267,8 @@ for (const c of data.contacts) {
       shaft.position.y = 0.5 * (length - head);
       const tip = new THREE.Mesh(new THREE.ConeGeometry(0.0022, head, 16), arrowMaterial);
       tip.position.y = length - 0.5 * head;
+      shaft.renderOrder = 10;
+      tip.renderOrder = 10;
       arrow.add(shaft, tip);
       arrow.position.copy(p);
       arrow.quaternion.setFromUnitVectors(UP, dir);
@@ -390,10 +391,17 @@ function requestRender() {
 controls.addEventListener('change', requestRender);
 
 function frameCamera() {
+  // A grasp: the object and its contacts, with room around them; otherwise the whole hand.
   const box = new THREE.Box3();
-  for (const g of [...linkGroups, layers.object, layers.arrows]) box.expandByObject(g);
+  if (data.object) {
+    box.expandByObject(layers.object);
+    box.expandByObject(layers.arrows);
+  } else {
+    for (const g of linkGroups) box.expandByObject(g);
+  }
   const centre = box.getCenter(new THREE.Vector3());
-  const size = box.getSize(new THREE.Vector3()).length();
+  let size = box.getSize(new THREE.Vector3()).length();
+  if (data.object) size = Math.max(3 * size, 0.12);
   const distance = (0.5 * size) / Math.tan((camera.fov * Math.PI) / 360);
   // H: x along the fingers, drawn upwards; seen from the palm side (-y), a little from the side.
   camera.up.set(1, 0, 0);

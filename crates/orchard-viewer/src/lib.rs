@@ -45,8 +45,8 @@ pub mod server;
 pub use error::ViewerError;
 pub use page::{page_html, THREE_VERSION};
 pub use scene::{
-    scene_at, scene_from_plan, view_scene, FkSample, Pose, SceneActuator, SceneCloud,
-    SceneContact, SceneDisplay, SceneDrive, SceneHandShape, SceneJoint, SceneLink, SceneObject,
-    SceneShape, ViewContent, ViewRequest, ViewerScene,
+    scene_at, scene_from_plan, view_scene, FkSample, Pose, SceneActuator, SceneCloud, SceneContact,
+    SceneDisplay, SceneDrive, SceneHandShape, SceneJoint, SceneLink, SceneObject, SceneShape,
+    ViewContent, ViewRequest, ViewerScene,
 };
 pub use server::Server;

@@ -67,7 +67,8 @@ pub fn page_html(scene: &ViewerScene) -> Result<String, ViewerError> {
 
 /// `template` with each marker replaced, in one pass (a value containing a marker stays as it is).
 fn fill(template: &str, values: &[(&str, &str)]) -> String {
-    let mut out = String::with_capacity(template.len() + values.iter().map(|v| v.1.len()).sum::<usize>());
+    let mut out =
+        String::with_capacity(template.len() + values.iter().map(|v| v.1.len()).sum::<usize>());
     let mut rest = template;
     while let Some(start) = rest.find("{{") {
         out.push_str(&rest[..start]);
@@ -91,7 +92,10 @@ fn fill(template: &str, values: &[(&str, &str)]) -> String {
 /// and the page would draw nonsense).
 fn first_non_finite(scene: &ViewerScene) -> Option<String> {
     fn pose(p: &Pose) -> bool {
-        p.translation.iter().chain(&p.rotation_wxyz).all(|x| x.is_finite())
+        p.translation
+            .iter()
+            .chain(&p.rotation_wxyz)
+            .all(|x| x.is_finite())
     }
     fn all(xs: &[f64]) -> bool {
         xs.iter().all(|x| x.is_finite())
@@ -100,7 +104,10 @@ fn first_non_finite(scene: &ViewerScene) -> Option<String> {
         match s {
             SceneShape::Capsule { a, b, radius } => all(a) && all(b) && radius.is_finite(),
             SceneShape::Sphere { center, radius } => all(center) && radius.is_finite(),
-            SceneShape::Box { pose: p, half_extents } => pose(p) && all(half_extents),
+            SceneShape::Box {
+                pose: p,
+                half_extents,
+            } => pose(p) && all(half_extents),
             SceneShape::Cylinder {
                 pose: p,
                 radius,
@@ -113,26 +120,59 @@ fn first_non_finite(scene: &ViewerScene) -> Option<String> {
     }
     let d = &scene.display;
     let checks: [(&str, bool); 11] = [
-        ("joints", scene.joints.iter().all(|j| {
-            pose(&j.origin)
-                && j.axis.is_none_or(|a| all(&a))
-                && j.limits.is_none_or(|l| all(&l))
-        })),
+        (
+            "joints",
+            scene.joints.iter().all(|j| {
+                pose(&j.origin)
+                    && j.axis.is_none_or(|a| all(&a))
+                    && j.limits.is_none_or(|l| all(&l))
+            }),
+        ),
         ("actuators", scene.actuators.iter().all(|a| all(&a.range))),
-        ("coupling", scene.coupling.iter().all(|c| all(&[c.ratio, c.offset]))),
+        (
+            "coupling",
+            scene.coupling.iter().all(|c| all(&[c.ratio, c.offset])),
+        ),
         ("initial_joints", all(&scene.initial_joints)),
         ("initial_actuators", all(&scene.initial_actuators)),
         ("shapes", scene.shapes.iter().all(|s| shape(&s.shape))),
-        ("object", scene.object.iter().all(|o| pose(&o.hand_from_object) && shape(&o.shape))),
-        ("contacts", scene.contacts.iter().all(|c| {
-            all(&c.position_h)
-                && all(&c.normal_h)
-                && c.force_h.is_none_or(|f| all(&f))
-                && c.mu.is_none_or(f64::is_finite)
-        })),
-        ("workspaces", scene.workspaces.iter().all(|w| w.points_h.iter().all(|p| all(p)))),
-        ("fk_check", scene.fk_check.iter().all(|s| all(&s.actuators) && s.hand_from_link.iter().all(pose))),
-        ("display", all(&[d.force_scale_m_per_n, d.cone_height_m, d.contact_radius_m])),
+        (
+            "object",
+            scene
+                .object
+                .iter()
+                .all(|o| pose(&o.hand_from_object) && shape(&o.shape)),
+        ),
+        (
+            "contacts",
+            scene.contacts.iter().all(|c| {
+                all(&c.position_h)
+                    && all(&c.normal_h)
+                    && c.force_h.is_none_or(|f| all(&f))
+                    && c.mu.is_none_or(f64::is_finite)
+            }),
+        ),
+        (
+            "workspaces",
+            scene
+                .workspaces
+                .iter()
+                .all(|w| w.points_h.iter().all(|p| all(p))),
+        ),
+        (
+            "fk_check",
+            scene
+                .fk_check
+                .iter()
+                .all(|s| all(&s.actuators) && s.hand_from_link.iter().all(pose)),
+        ),
+        (
+            "display",
+            all(&[d.force_scale_m_per_n, d.cone_height_m, d.contact_radius_m]),
+        ),
     ];
-    checks.iter().find(|(_, ok)| !ok).map(|(f, _)| f.to_string())
+    checks
+        .iter()
+        .find(|(_, ok)| !ok)
+        .map(|(f, _)| f.to_string())
 }

@@ -85,14 +85,19 @@ pub enum SceneShape {
         half_length: f64,
     },
     /// `x²/a² + y²/b² + z²/c² <= 1` in the frame `pose`.
-    Ellipsoid { pose: Pose, semi_axes: [f64; 3] },
+    Ellipsoid {
+        pose: Pose,
+        semi_axes: [f64; 3],
+    },
     /// Triangles (counter-clockwise seen from outside) indexing `vertices`.
     Mesh {
         vertices: Vec<[f64; 3]>,
         triangles: Vec<[u32; 3]>,
     },
     /// Parts placed in this frame.
-    Compound { parts: Vec<SceneShape> },
+    Compound {
+        parts: Vec<SceneShape>,
+    },
 }
 
 fn p3(p: &Point3<f64>) -> [f64; 3] {
@@ -375,16 +380,15 @@ pub const MAX_CLOUD_POINTS: u64 = 200_000;
 pub fn view_scene(model: &HandModel, request: &ViewRequest) -> Result<ViewerScene, ViewerError> {
     let mut scene = match &request.content {
         ViewContent::Rest => {
-            let q = JointVector::from_vec(
-                model
-                    .joint_limits()
-                    .iter()
-                    .map(|l| l.clamp(0.0))
-                    .collect(),
-            );
+            let q =
+                JointVector::from_vec(model.joint_limits().iter().map(|l| l.clamp(0.0)).collect());
             scene_at(model, &q, &format!("{} at rest", model.name()))?
         }
-        ViewContent::Joints(q) => scene_at(model, q, &format!("{} at the given configuration", model.name()))?,
+        ViewContent::Joints(q) => scene_at(
+            model,
+            q,
+            &format!("{} at the given configuration", model.name()),
+        )?,
         ViewContent::Gesture {
             library,
             gesture,
@@ -448,11 +452,20 @@ fn link_poses(model: &HandModel, kin: &mut KinematicsData, q: &JointVector) -> V
 
 /// The hand at joint positions `q` (DOF order), with no object. Errors: `q` of the wrong length
 /// or not finite, invalid collision geometry or actuator ranges.
-pub fn scene_at(model: &HandModel, q: &JointVector, title: &str) -> Result<ViewerScene, ViewerError> {
+pub fn scene_at(
+    model: &HandModel,
+    q: &JointVector,
+    title: &str,
+) -> Result<ViewerScene, ViewerError> {
     if q.len() != model.dof_count() {
         return Err(ViewerError::invalid(
             "joints",
-            format!("{} values for the {} joints of '{}'", q.len(), model.dof_count(), model.name()),
+            format!(
+                "{} values for the {} joints of '{}'",
+                q.len(),
+                model.dof_count(),
+                model.name()
+            ),
         ));
     }
     if let Some(i) = q.as_slice().iter().position(|x| !x.is_finite()) {
@@ -466,15 +479,25 @@ pub fn scene_at(model: &HandModel, q: &JointVector, title: &str) -> Result<Viewe
         .iter()
         .map(|r| {
             let mid = representative_position(r);
-            let lo = if r.lower.is_finite() { r.lower } else { mid - std::f64::consts::PI };
-            let hi = if r.upper.is_finite() { r.upper } else { mid + std::f64::consts::PI };
+            let lo = if r.lower.is_finite() {
+                r.lower
+            } else {
+                mid - std::f64::consts::PI
+            };
+            let hi = if r.upper.is_finite() {
+                r.upper
+            } else {
+                mid + std::f64::consts::PI
+            };
             [lo, hi]
         })
         .collect();
     let links = model
         .links()
         .iter()
-        .map(|l| SceneLink { name: l.name.clone() })
+        .map(|l| SceneLink {
+            name: l.name.clone(),
+        })
         .collect();
     let joints = model
         .joints()
@@ -597,7 +620,11 @@ pub fn scene_from_plan(
     object: &Object,
 ) -> Result<ViewerScene, ViewerError> {
     let names = model.dof_names();
-    if let Some(unknown) = plan.configuration.keys().find(|k| !names.contains(&k.as_str())) {
+    if let Some(unknown) = plan
+        .configuration
+        .keys()
+        .find(|k| !names.contains(&k.as_str()))
+    {
         return Err(ViewerError::invalid(
             format!("plan.configuration.{unknown}"),
             format!("no such joint in model '{}'", model.name()),
@@ -609,7 +636,12 @@ pub fn scene_from_plan(
             .map(|n| plan.configuration.get(*n).copied().unwrap_or(0.0))
             .collect(),
     );
-    let title = format!("{} on {}: {}", plan.gesture, plan.object, plan.status.name());
+    let title = format!(
+        "{} on {}: {}",
+        plan.gesture,
+        plan.object,
+        plan.status.name()
+    );
     let mut scene = scene_at(model, &q, &title)?;
     // The plan's actuator positions, where it gives them, are the sliders' start.
     let by_name: BTreeMap<&str, usize> = model
@@ -630,7 +662,11 @@ pub fn scene_from_plan(
         translation: plan.object_position_h,
         rotation_wxyz: plan.object_orientation_h,
     };
-    let finite = pose.translation.iter().chain(&pose.rotation_wxyz).all(|x| x.is_finite());
+    let finite = pose
+        .translation
+        .iter()
+        .chain(&pose.rotation_wxyz)
+        .all(|x| x.is_finite());
     if !finite {
         return Err(ViewerError::invalid("plan.object_pose", "must be finite"));
     }
@@ -648,7 +684,11 @@ pub fn scene_from_plan(
         .map(|a| a.contacts.iter().map(|c| c.friction).collect());
     let mut largest = 0.0f64;
     for (i, c) in plan.contacts.iter().enumerate() {
-        let all = c.position_h.iter().chain(&c.normal_h).chain(c.force_h.iter().flatten());
+        let all = c
+            .position_h
+            .iter()
+            .chain(&c.normal_h)
+            .chain(c.force_h.iter().flatten());
         if let Some(x) = all.into_iter().find(|x| !x.is_finite()) {
             return Err(ViewerError::invalid(
                 format!("plan.contacts[{i}]"),
@@ -673,6 +713,10 @@ pub fn scene_from_plan(
         .bounding_box()
         .map_or(0.02, |b| b.size().mean() * 0.5);
     let longest = (0.8 * half_size).clamp(0.010, 0.040);
-    scene.display.force_scale_m_per_n = if largest > 0.0 { longest / largest } else { 0.0 };
+    scene.display.force_scale_m_per_n = if largest > 0.0 {
+        longest / largest
+    } else {
+        0.0
+    };
     Ok(scene)
 }

@@ -66,14 +66,28 @@ impl Server {
         stream.set_read_timeout(Some(READ_TIMEOUT))?;
         let head = match read_head(&mut stream)? {
             Some(h) => h,
-            None => return respond(&mut stream, "431 Request Header Fields Too Large", "text/plain", b"request head too large\n", true),
+            None => {
+                return respond(
+                    &mut stream,
+                    "431 Request Header Fields Too Large",
+                    "text/plain",
+                    b"request head too large\n",
+                    true,
+                )
+            }
         };
         let request_line = head.lines().next().unwrap_or("");
         let mut parts = request_line.split_whitespace();
         let (method, target) = (parts.next().unwrap_or(""), parts.next().unwrap_or(""));
         let body_wanted = method == "GET";
         if method != "GET" && method != "HEAD" {
-            return respond(&mut stream, "405 Method Not Allowed", "text/plain", b"only GET and HEAD\n", body_wanted);
+            return respond(
+                &mut stream,
+                "405 Method Not Allowed",
+                "text/plain",
+                b"only GET and HEAD\n",
+                body_wanted,
+            );
         }
         let path = target.split('?').next().unwrap_or("");
         match path {
@@ -91,7 +105,13 @@ impl Server {
                 self.scene_json.as_bytes(),
                 body_wanted,
             ),
-            _ => respond(&mut stream, "404 Not Found", "text/plain", b"not found\n", body_wanted),
+            _ => respond(
+                &mut stream,
+                "404 Not Found",
+                "text/plain",
+                b"not found\n",
+                body_wanted,
+            ),
         }
     }
 }

@@ -144,7 +144,8 @@ impl Browser {
             .to_string();
         let (mut ws, _) = tungstenite::connect(url).expect("DevTools WebSocket");
         if let MaybeTlsStream::Plain(s) = ws.get_mut() {
-            s.set_read_timeout(Some(Duration::from_millis(200))).unwrap();
+            s.set_read_timeout(Some(Duration::from_millis(200)))
+                .unwrap();
         }
         Cdp {
             ws,
@@ -183,7 +184,10 @@ fn http_get(port: u16, path: &str) -> (String, String) {
     }
     let mut body = vec![0; length.expect("a Content-Length")];
     reader.read_exact(&mut body).unwrap();
-    (status.trim_end().to_string(), String::from_utf8(body).unwrap())
+    (
+        status.trim_end().to_string(),
+        String::from_utf8(body).unwrap(),
+    )
 }
 
 /// A minimal DevTools-protocol client: commands by id, events scanned for errors.
@@ -202,7 +206,10 @@ impl Cdp {
         self.ws.send(Message::text(msg.to_string())).unwrap();
         let deadline = Instant::now() + Duration::from_secs(60);
         loop {
-            assert!(Instant::now() < deadline, "no answer to {method} within 60 s");
+            assert!(
+                Instant::now() < deadline,
+                "no answer to {method} within 60 s"
+            );
             let msg = match self.ws.read() {
                 Ok(m) => m,
                 Err(tungstenite::Error::Io(e))
@@ -410,8 +417,7 @@ fn pose_error(page_poses: &Value, u: &[f64]) -> (f64, f64) {
 
 fn planned_pinch() -> ViewerScene {
     let model = orchard_hand();
-    let mut options = PlanOptions::default();
-    options.search.samples = 8;
+    let options = PlanOptions::default();
     let request = ViewRequest::new(ViewContent::Gesture {
         library: GestureLibrary::builtin(),
         gesture: "two_finger_pinch".into(),
@@ -422,14 +428,18 @@ fn planned_pinch() -> ViewerScene {
 }
 
 #[test]
-fn a_planned_pinch_renders_in_chromium_with_hand_object_and_arrows_and_the_page_fk_matches_rust()
-{
+fn a_planned_pinch_renders_in_chromium_with_hand_object_and_arrows_and_the_page_fk_matches_rust() {
     let Some(exe) = browser_or_skip("viewer browser test") else {
         return;
     };
     let scene = planned_pinch();
     assert!(
-        scene.contacts.iter().filter(|c| c.force_h.is_some()).count() >= 2,
+        scene
+            .contacts
+            .iter()
+            .filter(|c| c.force_h.is_some())
+            .count()
+            >= 2,
         "the plan has forces to draw: {}",
         scene.title
     );
@@ -438,16 +448,30 @@ fn a_planned_pinch_renders_in_chromium_with_hand_object_and_arrows_and_the_page_
     let mut cdp = open(&browser, &url);
 
     // The page's own check of its FK against the scene's Rust samples.
-    let fk = cdp.eval("[orchardViewer.fkMaxError, orchardViewer.fkMaxQuaternionError, orchardViewer.fkSamples]");
+    let fk = cdp.eval(
+        "[orchardViewer.fkMaxError, orchardViewer.fkMaxQuaternionError, orchardViewer.fkSamples]",
+    );
     assert!(fk[2].as_u64().unwrap() >= 5, "{fk}");
     assert!(fk[0].as_f64().unwrap() < 1e-12, "page FK vs Rust: {fk}");
     assert!(fk[1].as_f64().unwrap() < 1e-12, "page FK vs Rust: {fk}");
     let counts = cdp.eval("orchardViewer.counts");
-    let with_force = scene.contacts.iter().filter(|c| c.force_h.is_some()).count();
+    let with_force = scene
+        .contacts
+        .iter()
+        .filter(|c| c.force_h.is_some())
+        .count();
     let with_mu = scene.contacts.iter().filter(|c| c.mu.is_some()).count();
     assert!(with_mu >= 2, "the analysis gave friction coefficients");
-    assert_eq!(counts["arrows"].as_u64().unwrap() as usize, with_force, "{counts}");
-    assert_eq!(counts["cones"].as_u64().unwrap() as usize, with_mu, "{counts}");
+    assert_eq!(
+        counts["arrows"].as_u64().unwrap() as usize,
+        with_force,
+        "{counts}"
+    );
+    assert_eq!(
+        counts["cones"].as_u64().unwrap() as usize,
+        with_mu,
+        "{counts}"
+    );
 
     // First frame: the hand at the plan's configuration.
     let shown = cdp.eval("orchardViewer.linkPoses()");
@@ -481,7 +505,10 @@ fn a_planned_pinch_renders_in_chromium_with_hand_object_and_arrows_and_the_page_
     }
     // Moving the sliders changed the picture (the hand moved away from the grasp).
     let (_, _, moved) = cdp.screenshot();
-    assert_ne!(moved, rgb, "the screenshot did not change when the sliders moved");
+    assert_ne!(
+        moved, rgb,
+        "the screenshot did not change when the sliders moved"
+    );
 
     // Toggling the arrows off removes every arrow pixel.
     cdp.eval("(() => { const b = [...document.querySelectorAll('#toggles input')][2]; b.click(); return b.checked; })()");
@@ -493,12 +520,19 @@ fn a_planned_pinch_renders_in_chromium_with_hand_object_and_arrows_and_the_page_
     );
     let (_, _, no_arrows) = cdp.screenshot();
     let c2 = count_colours(&no_arrows);
-    assert_eq!(c2.arrow_red, 0, "arrows still drawn after toggling off: {c2:?}");
+    assert_eq!(
+        c2.arrow_red, 0,
+        "arrows still drawn after toggling off: {c2:?}"
+    );
     assert!(c2.hand_blue > 5000 && c2.object_orange > 1000, "{c2:?}");
 
     // Anything the page logged as an error fails the test (events read while waiting above).
     cdp.eval("1");
-    assert!(cdp.problems.is_empty(), "JavaScript problems: {:#?}", cdp.problems);
+    assert!(
+        cdp.problems.is_empty(),
+        "JavaScript problems: {:#?}",
+        cdp.problems
+    );
 }
 
 #[test]
@@ -530,9 +564,17 @@ fn the_hand_at_rest_with_workspace_clouds_renders_without_errors() {
     // The middle finger's cloud is green (role colour [20, 160, 60]).
     let green = rgb
         .chunks(3)
-        .filter(|p| (p[0] as i32 - 20).abs() < 25 && (p[1] as i32 - 160).abs() < 25 && (p[2] as i32 - 60).abs() < 25)
+        .filter(|p| {
+            (p[0] as i32 - 20).abs() < 25
+                && (p[1] as i32 - 160).abs() < 25
+                && (p[2] as i32 - 60).abs() < 25
+        })
         .count();
     assert!(green > 100, "middle-finger cloud missing: {green} px");
     cdp.eval("1");
-    assert!(cdp.problems.is_empty(), "JavaScript problems: {:#?}", cdp.problems);
+    assert!(
+        cdp.problems.is_empty(),
+        "JavaScript problems: {:#?}",
+        cdp.problems
+    );
 }

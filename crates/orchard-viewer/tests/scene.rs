@@ -105,7 +105,11 @@ fn primitives_placed_by_their_link_pose_are_where_the_geometry_crate_puts_them()
             }
             SceneShape::Sphere { center, .. } => {
                 let (ga, _) = data.core_h(i);
-                assert!((link * Point3::from(*center) - ga).norm() < 1e-12, "{}", s.name);
+                assert!(
+                    (link * Point3::from(*center) - ga).norm() < 1e-12,
+                    "{}",
+                    s.name
+                );
             }
             SceneShape::Box { pose, .. } | SceneShape::Cylinder { pose, .. } => {
                 let placed = link * pose.isometry();
@@ -116,7 +120,11 @@ fn primitives_placed_by_their_link_pose_are_where_the_geometry_crate_puts_them()
         }
     }
     // The orchard hand has a pad on each of its four fingers.
-    let pads = scene.shapes.iter().filter(|s| s.name.ends_with("/pad")).count();
+    let pads = scene
+        .shapes
+        .iter()
+        .filter(|s| s.name.ends_with("/pad"))
+        .count();
     assert_eq!(pads, 4);
 }
 
@@ -149,7 +157,10 @@ fn slider_ranges_are_the_feasible_actuator_ranges_and_the_sliders_start_where_th
 fn a_configuration_of_the_wrong_length_or_with_nan_is_an_error_naming_the_field() {
     let model = orchard_hand();
     let e = scene_at(&model, &JointVector::from_vec(vec![0.0; 3]), "t").unwrap_err();
-    assert!(matches!(&e, ViewerError::Invalid { field, .. } if field == "joints"), "{e}");
+    assert!(
+        matches!(&e, ViewerError::Invalid { field, .. } if field == "joints"),
+        "{e}"
+    );
     let mut q = model.zero_joints();
     q[2] = f64::NAN;
     let e = scene_at(&model, &q, "t").unwrap_err();
@@ -167,7 +178,9 @@ fn a_non_finite_number_in_a_scene_is_refused_by_the_page_naming_the_field() {
 
 /// The scene embedded in a page, parsed back.
 fn embedded_scene(page: &str) -> serde_json::Value {
-    let start = page.find(r#"<script type="application/json" id="orchard-scene">"#).unwrap();
+    let start = page
+        .find(r#"<script type="application/json" id="orchard-scene">"#)
+        .unwrap();
     let rest = &page[start..];
     let body = &rest[rest.find('>').unwrap() + 1..rest.find("</script>").unwrap()];
     serde_json::from_str(body).unwrap()
@@ -187,7 +200,12 @@ fn the_page_is_self_contained_and_carries_the_scene_unchanged() {
     let imports = map["imports"].as_object().unwrap();
     assert_eq!(imports.len(), 2);
     for (name, url) in imports {
-        assert!(url.as_str().unwrap().starts_with("data:text/javascript;base64,"), "{name}");
+        assert!(
+            url.as_str()
+                .unwrap()
+                .starts_with("data:text/javascript;base64,"),
+            "{name}"
+        );
     }
     // The title is escaped where it is HTML, and the JSON cannot end its script element.
     assert!(page.contains("<title>a &lt;/script&gt;&lt;b&gt;title&lt;/b&gt; &amp; more</title>"));
@@ -275,4 +293,52 @@ fn the_server_listens_on_loopback_only_and_serves_the_page_and_the_scene() {
     let post = request(port, "POST / HTTP/1.1\r\nContent-Length: 0\r\n\r\n");
     assert!(post.starts_with("HTTP/1.1 405"), "{post}");
     t.join().unwrap();
+}
+
+#[test]
+fn a_planned_pinch_puts_the_object_at_the_plans_pose_with_the_materials_friction_on_every_cone() {
+    use orchard_planning::gesture::GestureLibrary;
+    use orchard_planning::gesture_plan::plan_gesture;
+    use orchard_planning::plan::PlanOptions;
+    let model = orchard_hand();
+    let object = orchard_object::builtin_object("cherry_tomato_26").unwrap();
+    let plan = plan_gesture(
+        &model,
+        &GestureLibrary::builtin(),
+        "two_finger_pinch",
+        &object,
+        &PlanOptions::default(),
+    )
+    .unwrap();
+    let scene = orchard_viewer::scene_from_plan(&model, &plan, &object).unwrap();
+    let o = scene.object.as_ref().unwrap();
+    assert_eq!(o.hand_from_object.translation, plan.object_position_h);
+    let w = plan.object_orientation_h;
+    let r = o.hand_from_object.rotation_wxyz;
+    let dot: f64 = (0..4).map(|k| w[k] * r[k]).sum();
+    assert!((dot.abs() - 1.0).abs() < 1e-12, "{w:?} vs {r:?}");
+    assert!(matches!(o.shape, SceneShape::Sphere { radius, .. } if (radius - 0.013).abs() < 1e-12));
+    // Every contact, with the friction of the pad on tomato skin from the materials file.
+    let lib = orchard_contact::MaterialLibrary::builtin();
+    let pad = lib.defaults().unwrap().pad_material.clone();
+    let mu = lib.friction(&pad, object.material().unwrap()).unwrap();
+    assert_eq!(scene.contacts.len(), plan.contacts.len());
+    assert!(scene.contacts.len() >= 2);
+    for (c, p) in scene.contacts.iter().zip(&plan.contacts) {
+        assert_eq!(c.mu, Some(mu), "{}", c.label);
+        assert_eq!(c.position_h, p.position_h);
+        assert_eq!(c.force_h, p.force_h);
+    }
+    // The longest arrow is 0.8 times the tomato's radius (13 mm) long, within 10-40 mm.
+    let longest = scene
+        .contacts
+        .iter()
+        .filter_map(|c| c.force_h)
+        .map(|f| Vector3::from(f).norm() * scene.display.force_scale_m_per_n)
+        .fold(0.0, f64::max);
+    assert!((longest - 0.0104).abs() < 1e-12, "{longest}");
+    // The sliders start at the plan's actuator positions.
+    for (a, u) in scene.actuators.iter().zip(&scene.initial_actuators) {
+        assert_eq!(*u, plan.actuators[&a.name], "{}", a.name);
+    }
 }

@@ -19,7 +19,12 @@ pub struct ViewArgs {
     #[command(flatten)]
     pub model: ModelArgs,
     /// Plan this gesture (`orchard-hand gestures` lists them) on `--object` and show the grasp.
-    #[arg(long, value_name = "NAME", requires = "object", conflicts_with = "config")]
+    #[arg(
+        long,
+        value_name = "NAME",
+        requires = "object",
+        conflicts_with = "config"
+    )]
     pub gesture: Option<String>,
     /// The object of `--gesture`, by name in the object library (or in `--object-file`).
     #[arg(long, value_name = "NAME", requires = "gesture")]
