@@ -345,7 +345,7 @@ pub enum ViewContent {
     Joints(JointVector),
     /// A gesture of `library` planned on `object` by `orchard_planning::plan_gesture`.
     Gesture {
-        library: GestureLibrary,
+        library: Box<GestureLibrary>,
         gesture: String,
         object: Box<Object>,
         options: Box<PlanOptions>,

@@ -419,7 +419,7 @@ fn planned_pinch() -> ViewerScene {
     let model = orchard_hand();
     let options = PlanOptions::default();
     let request = ViewRequest::new(ViewContent::Gesture {
-        library: GestureLibrary::builtin(),
+        library: Box::new(GestureLibrary::builtin()),
         gesture: "two_finger_pinch".into(),
         object: Box::new(builtin_object("cherry_tomato_26").unwrap()),
         options: Box::new(options),

@@ -69,7 +69,7 @@ fn request(args: &ViewArgs, model: &orchard_model::HandModel) -> anyhow::Result<
                 .ok_or_else(|| bad_input("--gesture needs --object NAME"))?;
             let object = orchard_object::find_object(&objects, name).bad_input()?;
             ViewContent::Gesture {
-                library,
+                library: Box::new(library),
                 gesture: gesture.clone(),
                 object: Box::new(object.clone()),
                 options: Box::new(PlanOptions::default()),
