@@ -16,6 +16,8 @@
 //! Modules:
 //! - [`analysis`]: the whole pipeline on a [`GraspProblem`] ([`analyze_grasp`]);
 //! - [`grasp_matrix`]: `G` (eqs. 16-22), its rank and singular values;
+//! - [`compliant_grip`]: contact forces of a position-controlled grasp (squeeze command, Hertz
+//!   and servo compliances, the object free; section 4.5, eqs. 23-37);
 //! - [`cones`]: contact constraints as second-order cones or inscribed polyhedra, margins;
 //! - [`force_closure`](mod@force_closure): force closure (section 4.1, docs/paper-notes.md erratum 7), minimum friction;
 //! - [`force_optimization`]: contact forces, joint and actuator torques balancing a load;
@@ -28,6 +30,7 @@
 //!   file.
 
 pub mod analysis;
+pub mod compliant_grip;
 pub mod cones;
 pub mod error;
 pub mod force_closure;
@@ -59,3 +62,7 @@ pub use stiffness::{
     disturbance_response, grasp_stiffness, DisturbanceResponse, GraspStiffness, StiffnessStatus,
 };
 pub use wrench::gravity_and_inertia_wrench;
+pub use compliant_grip::{
+    compliant_grip, CompliantContact, CompliantGrip, CompliantGripOptions, CompliantGripStatus,
+    ContactState, GripCommand, GripLinearization,
+};

@@ -1,0 +1,611 @@
+//! Contact forces of a position-controlled grasp (paper section 4.5, eqs. 23-37): the hand
+//! closes past first contact by a squeeze command, and the forces follow from the compliances
+//! of the contacts and the joint servos, not from an optimiser's choice.
+//!
+//! # Model
+//! Unknowns: the object's small displacement `x = [translation (m); rotation (rad)]` (object
+//! frame O, rotation about the centre of mass) and the actuators' deflection from first
+//! contact `du` (rad, n_act). With the grasp matrix `G` (eqs. 16-22), the hand Jacobian `J`
+//! (m x n_dof, transmitted contact components, `G`'s column order) and the coupling `A`
+//! (`q = A u`, n_dof x n_act):
+//!
+//! - contact deformation (eq. 37): `delta = J A du - G^T x + delta0`, `delta0` the initial
+//!   penetration on each normal component (0 at first contact; negative for a gap);
+//! - contact force on the object (eqs. 23-26), per contact in its frame `[t tau n]`: the Hertz
+//!   normal force `f_n = K_h delta_n^(3/2)` for `delta_n > 0` (eq. 13, nonlinear), zero and
+//!   with every other component zero when `delta_n <= 0` (the contact separates); the other
+//!   transmitted components elastic, `f_j = k_j delta_j`, with the no-slip stiffnesses of the
+//!   Hertz patch at the contact's own normal force (`orchard_contact::hertz::contact_stiffness`,
+//!   Mindlin tangential, torsion, rolling);
+//! - object equilibrium (eq. 22): `G lambda + w = 0`, `w` the external wrench (gravity and
+//!   any extra wrench, about the centre of mass);
+//! - actuator equilibrium: the torque each actuator must exert, `tau_u = A^T J^T lambda`, is
+//!   what its servo gives, `K_u (s - du) + tau_ff` (`K_u` the proportional servo stiffness,
+//!   `s` the squeeze command, `tau_ff` an optional feed-forward torque).
+//!
+//! The stationarity conditions of a convex energy: solved by Newton's method (Levenberg
+//! damping when the Hessian `B^T K_t B + diag(0, K_u)`, `B = [-G^T, J A]`, is singular;
+//! backtracking on the residual norm), with the non-normal stiffnesses frozen per outer
+//! iteration and re-evaluated at the new normal forces until the normal forces settle.
+//! The solution is re-checked (force and actuator residuals) before it is reported; each
+//! contact is checked against its friction constraint (cone margin with the patch limits at
+//! its own force). The elastic model has no slip: a contact outside its cone is reported as
+//! slipping ([`CompliantGripStatus::Slips`]); what follows (re-solving without it) is the
+//! caller's.
+//!
+//! Frames and signs: contact quantities in the contact frames (inward normal `n` into the
+//! object), object quantities in O; `lambda` is applied by the fingers to the object; a
+//! positive `du` moves an actuator the way the squeeze does.
+
+use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
+use orchard_contact::hertz::{contact_stiffness, patch_model_from_hertz, soft_model_from_hertz};
+use orchard_contact::{ContactModel, HertzPair};
+use serde::Serialize;
+
+use crate::cones::cone_margin;
+use crate::problem::GraspProblem;
+use crate::{GraspError, GraspMatrix};
+
+/// Settings of [`compliant_grip`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct CompliantGripOptions {
+    /// Most Newton iterations per outer iteration.
+    pub max_newton_iterations: usize,
+    /// Most re-evaluations of the non-normal contact stiffnesses.
+    pub max_outer_iterations: usize,
+    /// Converged when the force residual `||G lambda + w||` (N) and the actuator residual
+    /// (N m, divided by the grasp's length scale) are below this times
+    /// `max(1 N, |w|, sum f_n)`.
+    pub tolerance: f64,
+    /// The stiffnesses have settled when none changes by more than this fraction in an
+    /// update.
+    pub stiffness_tolerance: f64,
+    /// Force at which a separated contact's non-normal stiffness is evaluated, N (it carries
+    /// nothing while separated; the value only shapes the iteration if it re-engages).
+    pub floor_force: f64,
+}
+
+impl Default for CompliantGripOptions {
+    fn default() -> Self {
+        CompliantGripOptions {
+            max_newton_iterations: 200,
+            max_outer_iterations: 60,
+            tolerance: 1e-12,
+            stiffness_tolerance: 1e-9,
+            floor_force: 1e-3,
+        }
+    }
+}
+
+/// The hand side of [`compliant_grip`]: what the servos are commanded and how stiff they are.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GripCommand {
+    /// Squeeze command per actuator: reference minus first-contact position, rad.
+    pub squeeze: Vec<f64>,
+    /// Proportional servo stiffness per actuator, N m/rad (> 0, finite).
+    pub actuator_stiffness: Vec<f64>,
+    /// Feed-forward torque per actuator, N m (`None`: zero).
+    pub feedforward_torque: Option<Vec<f64>>,
+    /// Initial penetration per contact at first contact, m (`None`: zero; negative: a gap).
+    pub initial_penetration: Option<Vec<f64>>,
+    /// A wrench on the object added to the problem's load (gravity), `[N; N m about the
+    /// centre of mass]`, object frame.
+    pub extra_wrench: [f64; 6],
+}
+
+/// What happened at one contact.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactState {
+    /// Loaded, strictly inside its friction constraint.
+    Sticks,
+    /// Loaded but outside its friction constraint: it would slip (or roll, or twist).
+    Slips,
+    /// No normal force: the finger lost contact.
+    Separated,
+}
+
+/// One contact of the solved grip.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CompliantContact {
+    pub name: String,
+    /// `[f_t f_tau f_n m_t m_tau m_n]` on the object, contact frame, N and N m.
+    pub wrench: [f64; 6],
+    /// Normal force, N.
+    pub normal_force: f64,
+    /// Normal deformation (Hertz approach), m (negative: the gap of a separated contact).
+    pub indentation_m: f64,
+    /// Cone margin with the patch limits at this force, N (> 0 inside; 0 when separated).
+    pub cone_margin_n: f64,
+    pub state: ContactState,
+}
+
+/// The outcome of [`compliant_grip`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum CompliantGripStatus {
+    /// Every contact loaded and inside its friction constraint.
+    Holds,
+    /// Equilibrium found, every loaded contact inside its friction constraint, but these
+    /// contacts carry no force.
+    Separated { contacts: Vec<String> },
+    /// Equilibrium found, but these contacts are outside their friction constraints.
+    Slips { contacts: Vec<String> },
+    /// No equilibrium found within the iterations (e.g. the squeeze cannot hold the load, or
+    /// the loaded contacts do not restrain the object).
+    NotConverged { reason: String },
+}
+
+impl CompliantGripStatus {
+    /// True for `Holds` and `Separated` (the grip holds with the contacts left).
+    pub fn holds(&self) -> bool {
+        matches!(
+            self,
+            CompliantGripStatus::Holds | CompliantGripStatus::Separated { .. }
+        )
+    }
+}
+
+impl std::fmt::Display for CompliantGripStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CompliantGripStatus::Holds => f.write_str("holds"),
+            CompliantGripStatus::Separated { contacts } => {
+                write!(f, "holds, with separated contacts ({})", contacts.join(", "))
+            }
+            CompliantGripStatus::Slips { contacts } => {
+                write!(f, "slips at {}", contacts.join(", "))
+            }
+            CompliantGripStatus::NotConverged { reason } => write!(f, "not converged: {reason}"),
+        }
+    }
+}
+
+/// The linear response of the solved grip to small actuator motions `du` (rad) and a small
+/// extra wrench `w_d` on the object (N, N m, O), the object free to move:
+/// `d lambda = L_u du + L_w w_d`, actuator load change `d tau_u = M_u du + M_w w_d`, object
+/// motion `dx = X_u du + X_w w_d`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GripLinearization {
+    pub l_u: DMatrix<f64>,
+    pub l_w: DMatrix<f64>,
+    pub m_u: DMatrix<f64>,
+    pub m_w: DMatrix<f64>,
+    pub x_u: DMatrix<f64>,
+    pub x_w: DMatrix<f64>,
+}
+
+/// The solved grip ([module docs](self)). SI units.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CompliantGrip {
+    pub status: CompliantGripStatus,
+    pub contacts: Vec<CompliantContact>,
+    /// Object displacement `[m; rad]`, O.
+    pub object_displacement: [f64; 6],
+    /// Actuator deflection from first contact, rad.
+    pub actuator_deflection: Vec<f64>,
+    /// `A^T J^T lambda`: the torque each actuator exerts, N m.
+    pub actuator_torques: Vec<f64>,
+    /// `J^T lambda`: the torque each joint exerts, N m.
+    pub joint_torques: Vec<f64>,
+    /// `||G lambda + w||`, N and N m: the equilibrium re-checked.
+    pub equilibrium_residual: f64,
+    /// `||A^T J^T lambda - K_u (s - du) - tau_ff||`, N m.
+    pub actuator_residual: f64,
+    /// Newton iterations over all outer iterations.
+    pub iterations: usize,
+    /// `lambda`, `G`'s column order.
+    pub lambda: Vec<f64>,
+    #[serde(skip)]
+    tangent: DMatrix<f64>,
+    #[serde(skip)]
+    g: DMatrix<f64>,
+    #[serde(skip)]
+    ja: DMatrix<f64>,
+}
+
+impl CompliantGrip {
+    /// The linear response at the solution (`None` when the loaded contacts do not restrain
+    /// the object: `G K_t G^T` singular).
+    pub fn linearization(&self) -> Option<GripLinearization> {
+        let k = &self.tangent;
+        let s = &self.g * k * self.g.transpose();
+        let s_inv = s.clone().cholesky()?.inverse();
+        let kgt = k * self.g.transpose();
+        let kja = k * &self.ja;
+        let x_u = &s_inv * (&self.g * &kja);
+        let x_w = s_inv.clone();
+        let l_u = &kja - &kgt * &x_u;
+        let l_w = -(&kgt * &s_inv);
+        let m_u = self.ja.transpose() * &l_u;
+        let m_w = self.ja.transpose() * &l_w;
+        Some(GripLinearization {
+            l_u,
+            l_w,
+            m_u,
+            m_w,
+            x_u,
+            x_w,
+        })
+    }
+    /// The grasp matrix the grip was solved with (6 x m).
+    pub fn grasp_matrix(&self) -> &DMatrix<f64> {
+        &self.g
+    }
+}
+
+struct Layout {
+    /// Per contact: column offset, number of components, index of the normal component.
+    contacts: Vec<(usize, usize, usize)>,
+    models: Vec<ContactModel>,
+}
+
+fn check_len(field: &str, v: &[f64], n: usize) -> Result<(), GraspError> {
+    if v.len() != n {
+        return Err(GraspError::invalid(
+            field,
+            format!("{} values, expected {n}", v.len()),
+        ));
+    }
+    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        return Err(GraspError::invalid(
+            format!("{field}[{i}]"),
+            "non-finite value",
+        ));
+    }
+    Ok(())
+}
+
+/// Solves the grip of `problem` (contacts with Hertz data and a hand) under `command`
+/// ([module docs](self)). Errors: bad input only (no hand, a contact without Hertz data or
+/// without a normal component, sizes, non-finite or non-positive values), naming the field;
+/// the outcome, converged or not, is the status.
+pub fn compliant_grip(
+    problem: &GraspProblem,
+    command: &GripCommand,
+    options: &CompliantGripOptions,
+) -> Result<CompliantGrip, GraspError> {
+    let hand = problem
+        .hand()
+        .ok_or_else(|| GraspError::invalid("problem.hand", "a compliant grip needs the hand"))?;
+    let contacts = problem.contacts();
+    let names = problem.contact_names();
+    let mut pairs: Vec<HertzPair> = Vec::with_capacity(contacts.len());
+    for (i, h) in problem.contact_hertz().iter().enumerate() {
+        let h = h.as_ref().ok_or_else(|| {
+            GraspError::invalid(
+                format!("problem.contacts[{i}].hertz"),
+                "a compliant grip needs every contact's Hertz data",
+            )
+        })?;
+        pairs.push(h.pair);
+    }
+    let n_act = hand.coupling.ncols();
+    check_len("command.squeeze", &command.squeeze, n_act)?;
+    check_len(
+        "command.actuator_stiffness",
+        &command.actuator_stiffness,
+        n_act,
+    )?;
+    if let Some(i) = command.actuator_stiffness.iter().position(|k| *k <= 0.0) {
+        return Err(GraspError::invalid(
+            format!("command.actuator_stiffness[{i}]"),
+            "must be > 0",
+        ));
+    }
+    let ff = match &command.feedforward_torque {
+        Some(v) => {
+            check_len("command.feedforward_torque", v, n_act)?;
+            v.clone()
+        }
+        None => vec![0.0; n_act],
+    };
+    let delta0 = match &command.initial_penetration {
+        Some(v) => {
+            check_len("command.initial_penetration", v, contacts.len())?;
+            v.clone()
+        }
+        None => vec![0.0; contacts.len()],
+    };
+    check_len("command.extra_wrench", &command.extra_wrench, 6)?;
+    let com = problem.object().center_of_mass();
+    let grasp = GraspMatrix::new(contacts, com)?;
+    let mut layout = Layout {
+        contacts: Vec::new(),
+        models: grasp.models().to_vec(),
+    };
+    for (i, model) in grasp.models().iter().enumerate() {
+        let comps = model.components();
+        let kn = comps.iter().position(|&c| c == 2).ok_or_else(|| {
+            GraspError::invalid(format!("problem.contacts[{i}].model"), "no normal component")
+        })?;
+        layout
+            .contacts
+            .push((grasp.offsets()[i], comps.len(), kn));
+    }
+    let g = grasp.matrix().clone();
+    let ja = &hand.jacobian * &hand.coupling;
+    let m = g.ncols();
+    let w = problem.external_wrench().unwrap_or_else(Vector6::zeros)
+        + Vector6::from_column_slice(&command.extra_wrench);
+    let k_h: Vec<f64> = pairs
+        .iter()
+        .map(|p| p.force_for_indentation(1.0))
+        .collect::<Result<_, _>>()
+        .map_err(|e| GraspError::invalid("problem.contacts.hertz", e.to_string()))?;
+    let length = grasp.length_scale();
+    let scale = DVector::from_iterator(
+        6 + n_act,
+        (0..6 + n_act).map(|r| if r < 3 { 1.0 } else { 1.0 / length }),
+    );
+    let ku = DVector::from_column_slice(&command.actuator_stiffness);
+    let s = DVector::from_column_slice(&command.squeeze);
+    let ffv = DVector::from_column_slice(&ff);
+
+    // Per contact, the non-normal stiffnesses (diagonal, transmitted components).
+    let stiff_at = |i: usize, f: f64| -> Vec<f64> {
+        let f = f.max(options.floor_force);
+        let patch = pairs[i].at_force(f).expect("positive force");
+        let k6: Matrix6<f64> = contact_stiffness(&patch);
+        layout.models[i]
+            .components()
+            .iter()
+            .map(|&c| k6[(c, c)])
+            .collect()
+    };
+    let mut stiff: Vec<Vec<f64>> = (0..contacts.len()).map(|i| stiff_at(i, 1.0)).collect();
+
+    // State z = [x; du], start with the fingers half-way to the reference.
+    let n = 6 + n_act;
+    let mut z = DVector::zeros(n);
+    for a in 0..n_act {
+        z[6 + a] = 0.5 * s[a];
+    }
+    let eval = |z: &DVector<f64>, stiff: &[Vec<f64>]| {
+        let x = z.rows(0, 6);
+        let du = z.rows(6, n_act);
+        let mut delta = &ja * du - g.transpose() * x;
+        for (i, &(off, _, kn)) in layout.contacts.iter().enumerate() {
+            delta[off + kn] += delta0[i];
+        }
+        let mut lambda = DVector::zeros(m);
+        let mut tangent = DMatrix::zeros(m, m);
+        for (i, &(off, len, kn)) in layout.contacts.iter().enumerate() {
+            let dn = delta[off + kn];
+            if dn > 0.0 {
+                let sq = dn.sqrt();
+                lambda[off + kn] = k_h[i] * dn * sq;
+                tangent[(off + kn, off + kn)] = 1.5 * k_h[i] * sq;
+                for j in 0..len {
+                    if j != kn {
+                        lambda[off + j] = stiff[i][j] * delta[off + j];
+                        tangent[(off + j, off + j)] = stiff[i][j];
+                    }
+                }
+            }
+        }
+        let gl = &g * &lambda;
+        let mut grad = DVector::zeros(n);
+        for r in 0..6 {
+            grad[r] = -(gl[r] + w[r]);
+        }
+        let tau = ja.transpose() * &lambda;
+        for a in 0..n_act {
+            grad[6 + a] = tau[a] - ku[a] * (s[a] - du[a]) - ffv[a];
+        }
+        (delta, lambda, tangent, grad)
+    };
+    let merit = |grad: &DVector<f64>| grad.component_mul(&scale).norm();
+
+    let mut iterations = 0;
+    let mut converged = false;
+    let mut settled = false;
+    let mut last_reason = String::new();
+    for outer in 0..options.max_outer_iterations {
+        let mut mu = 0.0_f64;
+        converged = false;
+        for _ in 0..options.max_newton_iterations {
+            let (_, lambda, tangent, grad) = eval(&z, &stiff);
+            let sum_fn: f64 = layout
+                .contacts
+                .iter()
+                .map(|&(off, _, kn)| lambda[off + kn])
+                .sum();
+            let target = options.tolerance * 1f64.max(w.norm()).max(sum_fn);
+            let phi = merit(&grad);
+            if phi <= target {
+                converged = true;
+                break;
+            }
+            iterations += 1;
+            let mut b = DMatrix::zeros(m, n);
+            b.view_mut((0, 0), (m, 6)).copy_from(&(-g.transpose()));
+            b.view_mut((0, 6), (m, n_act)).copy_from(&ja);
+            let mut h = b.transpose() * &tangent * &b;
+            for a in 0..n_act {
+                h[(6 + a, 6 + a)] += ku[a];
+            }
+            let hmax = h.diagonal().amax().max(1e-300);
+            let mut accepted = false;
+            for _try in 0..12 {
+                let mut hd = h.clone();
+                if mu > 0.0 {
+                    for r in 0..n {
+                        hd[(r, r)] += mu * hmax;
+                    }
+                }
+                let Some(chol) = hd.cholesky() else {
+                    mu = if mu == 0.0 { 1e-12 } else { mu * 100.0 };
+                    continue;
+                };
+                let step = -chol.solve(&grad);
+                let mut t = 1.0;
+                for _ in 0..40 {
+                    let zt = &z + t * &step;
+                    let (_, _, _, gt) = eval(&zt, &stiff);
+                    if merit(&gt) < phi * (1.0 - 1e-4 * t) {
+                        z = zt;
+                        accepted = true;
+                        break;
+                    }
+                    t *= 0.5;
+                }
+                if accepted {
+                    mu *= 0.1;
+                    if mu < 1e-14 {
+                        mu = 0.0;
+                    }
+                    break;
+                }
+                mu = if mu == 0.0 { 1e-12 } else { mu * 100.0 };
+            }
+            if !accepted {
+                last_reason = format!(
+                    "no descent step (residual {phi:.3e}); the loaded contacts may not restrain the object"
+                );
+                break;
+            }
+        }
+        if !converged {
+            if last_reason.is_empty() {
+                last_reason = format!(
+                    "{} Newton iterations without convergence",
+                    options.max_newton_iterations
+                );
+            }
+            break;
+        }
+        if settled {
+            break;
+        }
+        // Re-evaluate the non-normal stiffnesses at the new normal forces.
+        let (_, lambda, _, _) = eval(&z, &stiff);
+        let new: Vec<Vec<f64>> = layout
+            .contacts
+            .iter()
+            .enumerate()
+            .map(|(i, &(off, _, kn))| stiff_at(i, lambda[off + kn]))
+            .collect();
+        let change = new
+            .iter()
+            .zip(&stiff)
+            .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs() / y.abs().max(1e-300)))
+            .fold(0.0, f64::max);
+        stiff = new;
+        settled = change <= options.stiffness_tolerance;
+        if outer + 1 == options.max_outer_iterations {
+            converged = false;
+            last_reason = format!(
+                "{} stiffness updates without settling (last relative change {change:.1e})",
+                options.max_outer_iterations
+            );
+        }
+    }
+    // Re-check the reported solution.
+    let (delta, lambda, tangent, grad) = eval(&z, &stiff);
+    let gl = &g * &lambda;
+    let equilibrium_residual = (gl + w).norm();
+    let actuator_residual = grad.rows(6, n_act).norm();
+    let sum_fn: f64 = layout
+        .contacts
+        .iter()
+        .map(|&(off, _, kn)| lambda[off + kn])
+        .sum();
+    let target = options.tolerance * 1f64.max(w.norm()).max(sum_fn);
+    if converged && merit(&grad) > 10.0 * target {
+        converged = false;
+        last_reason = format!(
+            "residual {:.3e} above the tolerance after the stiffness update",
+            merit(&grad)
+        );
+    }
+    let mut out_contacts = Vec::with_capacity(contacts.len());
+    for (i, &(off, _, kn)) in layout.contacts.iter().enumerate() {
+        let mut wrench = [0.0; 6];
+        for (k, &comp) in layout.models[i].components().iter().enumerate() {
+            wrench[comp] = lambda[off + k];
+        }
+        let f_n = wrench[2];
+        let (margin, state) = if f_n > 0.0 {
+            let model = limits_at(&layout.models[i], &pairs[i], f_n)?;
+            let margin = cone_margin(&model, &wrench);
+            let state = if margin > 0.0 {
+                ContactState::Sticks
+            } else {
+                ContactState::Slips
+            };
+            (margin, state)
+        } else {
+            (0.0, ContactState::Separated)
+        };
+        out_contacts.push(CompliantContact {
+            name: names[i].clone(),
+            wrench,
+            normal_force: f_n,
+            indentation_m: delta[off + kn],
+            cone_margin_n: margin,
+            state,
+        });
+    }
+    let of_state = |s: ContactState| -> Vec<String> {
+        out_contacts
+            .iter()
+            .filter(|c| c.state == s)
+            .map(|c| c.name.clone())
+            .collect()
+    };
+    let status = if !converged {
+        CompliantGripStatus::NotConverged {
+            reason: last_reason,
+        }
+    } else if !of_state(ContactState::Slips).is_empty() {
+        CompliantGripStatus::Slips {
+            contacts: of_state(ContactState::Slips),
+        }
+    } else if !of_state(ContactState::Separated).is_empty() {
+        CompliantGripStatus::Separated {
+            contacts: of_state(ContactState::Separated),
+        }
+    } else {
+        CompliantGripStatus::Holds
+    };
+    let joint_torques = hand.jacobian.transpose() * &lambda;
+    let actuator_torques = ja.transpose() * &lambda;
+    Ok(CompliantGrip {
+        status,
+        contacts: out_contacts,
+        object_displacement: std::array::from_fn(|r| z[r]),
+        actuator_deflection: z.rows(6, n_act).iter().copied().collect(),
+        actuator_torques: actuator_torques.iter().copied().collect(),
+        joint_torques: joint_torques.iter().copied().collect(),
+        equilibrium_residual,
+        actuator_residual,
+        iterations,
+        lambda: lambda.iter().copied().collect(),
+        tangent,
+        g,
+        ja,
+    })
+}
+
+/// `model` with its torsion and rolling limits from the Hertz patch at `force`.
+fn limits_at(
+    model: &ContactModel,
+    pair: &HertzPair,
+    force: f64,
+) -> Result<ContactModel, GraspError> {
+    let patch = pair
+        .at_force(force)
+        .map_err(|e| GraspError::invalid("hertz", e.to_string()))?;
+    let m = match *model {
+        ContactModel::Soft { mu, .. } => soft_model_from_hertz(&patch, mu),
+        ContactModel::Patch {
+            mu, rolling_factor, ..
+        } => patch_model_from_hertz(&patch, mu, rolling_factor),
+        other => Ok(other),
+    };
+    m.map_err(|e| GraspError::invalid("contact limits", e.to_string()))
+}
+
+#[cfg(test)]
+mod tests;
