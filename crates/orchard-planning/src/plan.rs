@@ -343,14 +343,14 @@ fn offset_pose(nominal: &Isometry3<f64>, o: &Vector6<f64>) -> Isometry3<f64> {
 ///
 /// Errors: bad input (an object without shape or mass, unknown materials, a target of the
 /// wrong size, invalid options). Every outcome of the planning itself is a status.
-pub fn plan_grasp(
-    model: &HandModel,
-    geometry: &GeometryModel,
-    target: &PlanTarget,
-    object: &Object,
-    options: &PlanOptions,
-) -> Result<GraspPlan, PlanningError> {
-    let start = Instant::now();
+/// The fixed part of an evaluation (materials, Hertz bodies, closing model), checked.
+fn context<'a>(
+    model: &'a HandModel,
+    geometry: &'a GeometryModel,
+    target: &'a PlanTarget,
+    object: &'a Object,
+    options: &'a PlanOptions,
+) -> Result<Context<'a>, PlanningError> {
     options.analysis.validate().map_err(PlanningError::Grasp)?;
     let shape = object.shape().ok_or_else(|| {
         PlanningError::invalid("object.shape", "an object to grasp needs a shape")
@@ -393,7 +393,7 @@ pub fn plan_grasp(
         &mut preshape_kin,
         &model.joints_from_actuators(&target.preshape),
     );
-    let ctx = Context {
+    Ok(Context {
         model,
         geometry,
         closing_model: ClosingModel::new(model)?,
@@ -417,7 +417,19 @@ pub fn plan_grasp(
             ..options.analysis
         },
         preshape_hand_from_link: preshape_kin.hand_from_link,
-    };
+    })
+}
+
+pub fn plan_grasp(
+    model: &HandModel,
+    geometry: &GeometryModel,
+    target: &PlanTarget,
+    object: &Object,
+    options: &PlanOptions,
+) -> Result<GraspPlan, PlanningError> {
+    let start = Instant::now();
+    let ctx = context(model, geometry, target, object, options)?;
+    let shape = object.shape().expect("checked by context");
     let symmetric = matches!(shape, Shape::Sphere { .. });
     let r = options.offset_range_m;
     let a = if symmetric {
@@ -443,6 +455,66 @@ pub fn plan_grasp(
     Ok(report(&ctx, best, result.evaluations + 1, start))
 }
 
+/// A hand closed on the object at one placement, without a search: what the experiments
+/// re-close for their perturbed trials.
+#[derive(Clone, Debug)]
+pub struct ClosedGrasp {
+    /// `None` when the hand closed and touches as the gesture expects; otherwise why not
+    /// (unreachable, collision, insufficient contact, contacts that cannot be analysed).
+    pub failure: Option<PlanStatus>,
+    /// Object frame O in H (moved onto the palm for a gesture with palm contact).
+    pub hand_from_object: Isometry3<f64>,
+    pub closing: Closing,
+    /// Contact names (`"index fingertip"`, `"palm"`), in the problem's order.
+    pub contact_names: Vec<String>,
+    /// Signed distance of each contact at the closed configuration, m (negative: penetration).
+    pub contact_gaps: Vec<f64>,
+    /// The grasp problem in O (gravity of the target, the hand Jacobian at the closed
+    /// configuration, the dynamic-test load cases), when the contacts were built.
+    pub problem: Option<GraspProblem>,
+}
+
+/// Closes `target`'s gesture on `object` placed at `hand_from_object` (O in H) and builds the
+/// grasp problem of the contacts, as one candidate of [`plan_grasp`] (same checks, same
+/// contact models) but without judging the mechanics. Errors: bad input, as [`plan_grasp`].
+pub fn close_at(
+    model: &HandModel,
+    geometry: &GeometryModel,
+    target: &PlanTarget,
+    object: &Object,
+    options: &PlanOptions,
+    hand_from_object: &Isometry3<f64>,
+) -> Result<ClosedGrasp, PlanningError> {
+    let ctx = context(model, geometry, target, object, options)?;
+    Ok(match close_and_build(&ctx, hand_from_object) {
+        Ok(b) => ClosedGrasp {
+            failure: None,
+            hand_from_object: b.hand_from_object,
+            contact_names: b.contacts.iter().map(|t| contact_name(model, t)).collect(),
+            contact_gaps: b.contacts.iter().map(|t| t.gap).collect(),
+            closing: b.closing,
+            problem: Some(b.problem),
+        },
+        Err(e) => ClosedGrasp {
+            failure: Some(e.status),
+            hand_from_object: e.hand_from_object,
+            contact_names: e.contacts.iter().map(|t| contact_name(model, t)).collect(),
+            contact_gaps: e.contacts.iter().map(|t| t.gap).collect(),
+            closing: e.closing,
+            problem: None,
+        },
+    })
+}
+
+impl GraspPlan {
+    /// The chosen placement, object frame O in H.
+    pub fn hand_from_object(&self) -> Isometry3<f64> {
+        let [w, x, y, z] = self.object_orientation_h;
+        let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
+        Isometry3::from_parts(Translation3::from(Vector3::from(self.object_position_h)), q)
+    }
+}
+
 /// For a gesture that holds the object against the palm: the placement moved along the palm's
 /// normal until the object touches the palm (the palm does not move while the fingers close,
 /// so a palm contact can only come from the placement).
@@ -466,7 +538,68 @@ fn onto_palm(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>) -> Isometry3<
     }
 }
 
+/// A hand closed on the object with its grasp problem, before the mechanics are judged.
+struct Built {
+    hand_from_object: Isometry3<f64>,
+    closing: Closing,
+    contacts: Vec<TouchContact>,
+    problem: GraspProblem,
+}
+
 fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) -> Evaluation {
+    let Built {
+        hand_from_object,
+        closing,
+        contacts,
+        problem,
+    } = match close_and_build(ctx, hand_from_object) {
+        Ok(b) => b,
+        Err(failed) => return *failed,
+    };
+    let fail = |status: PlanStatus, closing: Closing, contacts: Vec<TouchContact>| Evaluation {
+        status,
+        score: f64::NEG_INFINITY,
+        tie: f64::NEG_INFINITY,
+        hand_from_object,
+        closing,
+        contacts,
+        analysis: None,
+    };
+    let options = if full {
+        &ctx.options.analysis
+    } else {
+        &ctx.light
+    };
+    let analysis = match analyze_grasp(&problem, options) {
+        Ok(a) => a,
+        Err(e) => {
+            return fail(
+                PlanStatus::NotForceClosure {
+                    reason: format!("analysis failed: {e}"),
+                },
+                closing,
+                contacts,
+            )
+        }
+    };
+    let (status, score, tie) = judge(ctx, &problem, &analysis);
+    Evaluation {
+        status,
+        score,
+        tie,
+        hand_from_object,
+        closing,
+        contacts,
+        analysis: Some(analysis),
+    }
+}
+
+/// Closes the hand at the placement and builds the grasp problem, or the failed evaluation
+/// that says why not (unreachable, collision, insufficient contact).
+fn close_and_build(
+    ctx: &Context<'_>,
+    hand_from_object: &Isometry3<f64>,
+) -> Result<Built, Box<Evaluation>> {
     let placed;
     let hand_from_object = if ctx.target.palm_contact {
         placed = onto_palm(ctx, hand_from_object);
@@ -474,14 +607,19 @@ fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) ->
     } else {
         hand_from_object
     };
-    let fail = |status: PlanStatus, closing: Closing, contacts: Vec<TouchContact>| Evaluation {
-        status,
-        score: f64::NEG_INFINITY,
-        tie: f64::NEG_INFINITY,
-        hand_from_object: *hand_from_object,
-        closing,
-        contacts,
-        analysis: None,
+    let fail = |status: PlanStatus,
+                closing: Closing,
+                contacts: Vec<TouchContact>|
+     -> Result<Built, Box<Evaluation>> {
+        Err(Box::new(Evaluation {
+            status,
+            score: f64::NEG_INFINITY,
+            tie: f64::NEG_INFINITY,
+            hand_from_object: *hand_from_object,
+            closing,
+            contacts,
+            analysis: None,
+        }))
     };
     let model = ctx.model;
     let mut kin = KinematicsData::new(model);
@@ -565,33 +703,12 @@ fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) ->
             )
         }
     };
-    let options = if full {
-        &ctx.options.analysis
-    } else {
-        &ctx.light
-    };
-    let analysis = match analyze_grasp(&problem, options) {
-        Ok(a) => a,
-        Err(e) => {
-            return fail(
-                PlanStatus::NotForceClosure {
-                    reason: format!("analysis failed: {e}"),
-                },
-                closing,
-                contacts,
-            )
-        }
-    };
-    let (status, score, tie) = judge(ctx, &problem, &analysis);
-    Evaluation {
-        status,
-        score,
-        tie,
+    Ok(Built {
         hand_from_object: *hand_from_object,
         closing,
         contacts,
-        analysis: Some(analysis),
-    }
+        problem,
+    })
 }
 
 fn segment_check(ctx: &Context<'_>, contacts: &[TouchContact]) -> Option<PlanStatus> {
