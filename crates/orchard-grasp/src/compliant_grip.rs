@@ -202,6 +202,12 @@ pub struct CompliantGrip {
     g: DMatrix<f64>,
     #[serde(skip)]
     ja: DMatrix<f64>,
+    #[serde(skip)]
+    models: Vec<ContactModel>,
+    #[serde(skip)]
+    offsets: Vec<usize>,
+    #[serde(skip)]
+    pairs: Vec<HertzPair>,
 }
 
 impl CompliantGrip {
@@ -227,6 +233,27 @@ impl CompliantGrip {
             x_u,
             x_w,
         })
+    }
+    /// Per contact, the cone margin (N) of the contact forces `lambda` (`G`'s column order,
+    /// e.g. the solution plus a linear response), with the torsion and rolling limits at each
+    /// contact's own normal force; `None` for a contact without normal force (separated).
+    pub fn cone_margins(&self, lambda: &[f64]) -> Vec<Option<f64>> {
+        self.models
+            .iter()
+            .zip(&self.offsets)
+            .zip(&self.pairs)
+            .map(|((model, &off), pair)| {
+                let mut w = [0.0; 6];
+                for (k, &comp) in model.components().iter().enumerate() {
+                    w[comp] = lambda[off + k];
+                }
+                if !(w[2] > 0.0 && w[2].is_finite()) {
+                    return None;
+                }
+                let m = limits_at(model, pair, w[2]).unwrap_or(*model);
+                Some(cone_margin(&m, &w))
+            })
+            .collect()
     }
     /// The grasp matrix the grip was solved with (6 x m).
     pub fn grasp_matrix(&self) -> &DMatrix<f64> {
@@ -585,6 +612,9 @@ pub fn compliant_grip(
         tangent,
         g,
         ja,
+        offsets: layout.contacts.iter().map(|c| c.0).collect(),
+        models: layout.models,
+        pairs,
     })
 }
 

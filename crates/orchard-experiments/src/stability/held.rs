@@ -1,0 +1,357 @@
+//! A held grasp: the compliant grip of a closed hand squeezed past first contact
+//! (`orchard_grasp::compliant_grip`), and the simulation of its servos at the control rate
+//! with the grip's linear response as the motors' load.
+//!
+//! # The loop (one control step)
+//! The actuators' positions `u` come from `orchard_control::HandServo` (motor, driver, noisy
+//! quantised sensor, feed-forward PID). The servo reference is the grip's equilibrium
+//! `u_eq = u_contact + du_eq` and the feed-forward the torques the grip solution expects,
+//! `tau0 = A^T J^T lambda0` (so the servo law is the solver's `K_u (s - du)`, see
+//! `orchard_grasp::compliant_grip`). Contact forces and actuator loads follow linearly from
+//! the actuators' deviation and the extra wrench on the object (object free to move):
+//! `lambda = lambda0 + L_u (u - u_eq) + L_w w_d`, `tau_load = tau0 + M_u (u - u_eq) + M_w w_d`
+//! (`orchard_grasp::GripLinearization`). Every step, every contact is checked against its
+//! friction constraint (cone margin, limits at its own force).
+//!
+//! # Slip
+//! A contact whose margin drops to zero slips. In the static hold the grip is then re-solved
+//! without it (the other contacts take its load; the servo reference and feed-forward stay
+//! what the controller was given), repeatedly while the re-solved grip has slipping contacts;
+//! a grip that cannot be re-solved, or has no contact left, drops the object.
+
+use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
+use orchard_control::{ControlParams, HandServo};
+use orchard_grasp::problem::GraspProblem;
+use orchard_grasp::{
+    compliant_grip, CompliantGrip, CompliantGripOptions, CompliantGripStatus, GripCommand,
+    GripLinearization,
+};
+use orchard_model::{ActuatorVector, HandModel};
+use serde::Serialize;
+
+use super::ExperimentError;
+
+/// How a closed hand squeezes its object.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SqueezeOptions {
+    /// The squeeze command past first contact, rad: the actuator with the fastest closing
+    /// speed of the gesture's synergy moves this far, the others in proportion.
+    pub squeeze_rad: f64,
+    pub grip: CompliantGripOptions,
+}
+
+impl Default for SqueezeOptions {
+    fn default() -> Self {
+        SqueezeOptions {
+            squeeze_rad: 0.1,
+            grip: CompliantGripOptions::default(),
+        }
+    }
+}
+
+/// A closed hand holding its object: the grasp problem, where the actuators first touched and
+/// the squeeze, and the compliant grip that results.
+#[derive(Clone, Debug)]
+pub struct HeldGrasp {
+    problem: GraspProblem,
+    first_contact: ActuatorVector,
+    squeeze: Vec<f64>,
+    initial_penetration: Vec<f64>,
+    actuator_stiffness: Vec<f64>,
+    hand_from_object: Isometry3<f64>,
+    gravity_h: Vector3<f64>,
+    grip: CompliantGrip,
+    options: SqueezeOptions,
+}
+
+impl HeldGrasp {
+    /// Squeezes the closed hand of `problem` (a problem with a hand and Hertz data, in O):
+    /// `first_contact` the actuator positions at first contact (rad), `synergy` the closing
+    /// speeds (the squeeze direction), `gaps` each contact's signed distance at first contact
+    /// (m; its negative is the initial penetration), `servo` the hand's servos (their
+    /// proportional stiffness), `hand_from_object` O in H and `gravity_h` gravity in H
+    /// (m/s², the working orientation).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        problem: GraspProblem,
+        first_contact: ActuatorVector,
+        synergy: &ActuatorVector,
+        gaps: &[f64],
+        servo: &HandServo,
+        hand_from_object: Isometry3<f64>,
+        gravity_h: Vector3<f64>,
+        options: &SqueezeOptions,
+    ) -> Result<HeldGrasp, ExperimentError> {
+        let n = servo.actuator_count();
+        if first_contact.len() != n || synergy.len() != n {
+            return Err(ExperimentError::invalid(
+                "first_contact/synergy",
+                format!("{} and {} values for {n} actuators", first_contact.len(), synergy.len()),
+            ));
+        }
+        if !(options.squeeze_rad.is_finite() && options.squeeze_rad >= 0.0) {
+            return Err(ExperimentError::invalid(
+                "squeeze_rad",
+                format!("must be finite and >= 0, got {}", options.squeeze_rad),
+            ));
+        }
+        let top = synergy.as_slice().iter().fold(0.0_f64, |a, b| a.max(b.abs()));
+        let squeeze: Vec<f64> = synergy
+            .as_slice()
+            .iter()
+            .map(|v| if top > 0.0 { options.squeeze_rad * v / top } else { 0.0 })
+            .collect();
+        let actuator_stiffness = servo.servo_stiffness().actuator_stiffness().as_slice().to_vec();
+        let initial_penetration: Vec<f64> = gaps.iter().map(|g| -g).collect();
+        let all: Vec<usize> = (0..problem.contacts().len()).collect();
+        let grip = solve_grip(
+            &problem,
+            &squeeze,
+            &actuator_stiffness,
+            &initial_penetration,
+            &options.grip,
+            &all,
+            1.0,
+        )?;
+        Ok(HeldGrasp {
+            problem,
+            first_contact,
+            squeeze,
+            initial_penetration,
+            actuator_stiffness,
+            hand_from_object,
+            gravity_h,
+            grip,
+            options: *options,
+        })
+    }
+
+    /// The grip solved with the contacts `keep` only and every friction coefficient times
+    /// `friction_scale`.
+    pub fn solve(
+        &self,
+        keep: &[usize],
+        friction_scale: f64,
+    ) -> Result<CompliantGrip, ExperimentError> {
+        solve_grip(
+            &self.problem,
+            &self.squeeze,
+            &self.actuator_stiffness,
+            &self.initial_penetration,
+            &self.options.grip,
+            keep,
+            friction_scale,
+        )
+    }
+
+    /// The same held grasp with every friction coefficient times `scale` (re-solved).
+    pub fn with_friction_scale(&self, scale: f64) -> Result<HeldGrasp, ExperimentError> {
+        let all: Vec<usize> = (0..self.problem.contacts().len()).collect();
+        let mut held = self.clone();
+        held.problem = subset_problem(&self.problem, &all, scale)?;
+        held.grip = held.solve(&all, 1.0)?;
+        Ok(held)
+    }
+
+    pub fn problem(&self) -> &GraspProblem {
+        &self.problem
+    }
+    /// The grip with every contact.
+    pub fn grip(&self) -> &CompliantGrip {
+        &self.grip
+    }
+    /// Actuator positions at first contact, rad.
+    pub fn first_contact(&self) -> &ActuatorVector {
+        &self.first_contact
+    }
+    /// The squeeze command per actuator, rad.
+    pub fn squeeze(&self) -> &[f64] {
+        &self.squeeze
+    }
+    /// Proportional servo stiffness per actuator, N m/rad.
+    pub fn actuator_stiffness(&self) -> &[f64] {
+        &self.actuator_stiffness
+    }
+    /// O in H.
+    pub fn hand_from_object(&self) -> &Isometry3<f64> {
+        &self.hand_from_object
+    }
+    /// Gravity in H, m/s².
+    pub fn gravity_h(&self) -> &Vector3<f64> {
+        &self.gravity_h
+    }
+    /// The object's mass, kg.
+    pub fn mass(&self) -> f64 {
+        self.problem.object().mass().unwrap_or(0.0)
+    }
+    /// The servo reference of the hold: the grip's equilibrium `u_contact + du_eq`, rad.
+    pub fn reference(&self) -> ActuatorVector {
+        let mut u = self.first_contact.clone();
+        for (a, d) in self.grip.actuator_deflection.iter().enumerate() {
+            u[a] += d;
+        }
+        u
+    }
+    /// The feed-forward of the hold: the grip's actuator torques, N m.
+    pub fn feedforward(&self) -> ActuatorVector {
+        ActuatorVector::from_slice(&self.grip.actuator_torques)
+    }
+}
+
+/// `problem` with the contacts `keep` (in that order) and friction times `friction_scale`.
+pub fn subset_problem(
+    problem: &GraspProblem,
+    keep: &[usize],
+    friction_scale: f64,
+) -> Result<GraspProblem, ExperimentError> {
+    if !(friction_scale.is_finite() && friction_scale >= 0.0) {
+        return Err(ExperimentError::invalid(
+            "friction_scale",
+            format!("must be finite and >= 0, got {friction_scale}"),
+        ));
+    }
+    let hand = problem
+        .hand()
+        .ok_or_else(|| ExperimentError::invalid("problem.hand", "a held grasp needs the hand"))?;
+    let contacts = problem.contacts();
+    let mut offsets = Vec::with_capacity(contacts.len());
+    let mut off = 0;
+    for c in contacts {
+        offsets.push(off);
+        off += c.model.dim();
+    }
+    let mut rows = Vec::new();
+    let mut kept = Vec::with_capacity(keep.len());
+    for &i in keep {
+        let c = contacts.get(i).ok_or_else(|| {
+            ExperimentError::invalid("keep", format!("no contact {i} of {}", contacts.len()))
+        })?;
+        let mut c = *c;
+        c.model = c.model.with_mu(c.model.mu() * friction_scale);
+        kept.push(c);
+        rows.extend(offsets[i]..offsets[i] + c.model.dim());
+    }
+    let jacobian = DMatrix::from_fn(rows.len(), hand.jacobian.ncols(), |r, c| {
+        hand.jacobian[(rows[r], c)]
+    });
+    let mut hand = hand.clone();
+    hand.jacobian = jacobian;
+    let mut p = GraspProblem::new(problem.object().clone(), kept)?
+        .with_contact_names(keep.iter().map(|&i| problem.contact_names()[i].clone()).collect())?
+        .with_contact_hertz(keep.iter().map(|&i| problem.contact_hertz()[i]).collect())?
+        .with_hand(hand)?;
+    if let Some(g) = problem.gravity() {
+        p = p.with_gravity(g)?;
+    }
+    Ok(p)
+}
+
+fn solve_grip(
+    problem: &GraspProblem,
+    squeeze: &[f64],
+    actuator_stiffness: &[f64],
+    initial_penetration: &[f64],
+    options: &CompliantGripOptions,
+    keep: &[usize],
+    friction_scale: f64,
+) -> Result<CompliantGrip, ExperimentError> {
+    let sub = subset_problem(problem, keep, friction_scale)?;
+    let command = GripCommand {
+        squeeze: squeeze.to_vec(),
+        actuator_stiffness: actuator_stiffness.to_vec(),
+        feedforward_torque: None,
+        initial_penetration: Some(keep.iter().map(|&i| initial_penetration[i]).collect()),
+        extra_wrench: [0.0; 6],
+    };
+    Ok(compliant_grip(&sub, &command, options)?)
+}
+
+/// A slip the simulation saw.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SlipEvent {
+    pub time_s: f64,
+    /// The contacts that left their friction constraints.
+    pub contacts: Vec<String>,
+    /// What the grip did: `re-solved without them (status)` or `object dropped (why)`.
+    pub outcome: String,
+}
+
+/// The linearised grip the loop runs on.
+pub(crate) struct LinearGrip {
+    pub keep: Vec<usize>,
+    pub grip: CompliantGrip,
+    lin: GripLinearization,
+    lambda0: DVector<f64>,
+    tau0: DVector<f64>,
+    u_eq: DVector<f64>,
+    // Buffers.
+    du: DVector<f64>,
+    pub lambda: DVector<f64>,
+    pub tau: DVector<f64>,
+}
+
+impl LinearGrip {
+    /// `None` when the grip does not restrain the object (no linear response).
+    pub fn new(held: &HeldGrasp, grip: CompliantGrip, keep: Vec<usize>) -> Option<LinearGrip> {
+        let lin = grip.linearization()?;
+        let mut u_eq = held.first_contact.as_dvector().clone();
+        for (a, d) in grip.actuator_deflection.iter().enumerate() {
+            u_eq[a] += d;
+        }
+        let n = u_eq.len();
+        Some(LinearGrip {
+            lambda0: DVector::from_column_slice(&grip.lambda),
+            tau0: DVector::from_column_slice(&grip.actuator_torques),
+            lambda: DVector::zeros(grip.lambda.len()),
+            tau: DVector::zeros(n),
+            du: DVector::zeros(n),
+            u_eq,
+            lin,
+            grip,
+            keep,
+        })
+    }
+
+    /// Contact forces and actuator loads at actuator positions `u` under the extra wrench
+    /// `w_d` (O), into `self.lambda`, `self.tau`.
+    pub fn evaluate(&mut self, u: &[f64], w_d: &DVector<f64>) {
+        for (k, x) in self.du.iter_mut().enumerate() {
+            *x = u[k] - self.u_eq[k];
+        }
+        self.lambda.copy_from(&self.lambda0);
+        self.lambda.gemv(1.0, &self.lin.l_u, &self.du, 1.0);
+        self.lambda.gemv(1.0, &self.lin.l_w, w_d, 1.0);
+        self.tau.copy_from(&self.tau0);
+        self.tau.gemv(1.0, &self.lin.m_u, &self.du, 1.0);
+        self.tau.gemv(1.0, &self.lin.m_w, w_d, 1.0);
+    }
+
+    /// The loaded contacts' margins (N) at the last evaluation; a separated contact (no
+    /// normal force) counts as margin 0 when it carried load in the solution.
+    pub fn margins(&self) -> Vec<f64> {
+        self.grip
+            .cone_margins(self.lambda.as_slice())
+            .into_iter()
+            .zip(&self.grip.contacts)
+            .map(|(m, c)| match m {
+                Some(m) => m,
+                None if c.normal_force > 0.0 => 0.0,
+                None => f64::INFINITY,
+            })
+            .collect()
+    }
+}
+
+/// Builds the servos of `model` with `params`, noise seeded with `seed`.
+pub fn servo_for(
+    model: &HandModel,
+    params: &ControlParams,
+    seed: u64,
+) -> Result<HandServo, ExperimentError> {
+    Ok(HandServo::new(model, params, seed)?)
+}
+
+/// A grip status that is no equilibrium for the loop.
+pub(crate) fn unusable(status: &CompliantGripStatus) -> bool {
+    matches!(status, CompliantGripStatus::NotConverged { .. })
+}
