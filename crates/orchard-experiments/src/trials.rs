@@ -6,12 +6,14 @@
 //! +-`rotation_rad`), every friction coefficient (times a factor uniform in
 //! `1 +- friction`) and the mass (times `1 +- mass`). The hand then closes again from the
 //! gesture's preshape on the perturbed placement (`orchard_planning::plan::close_at`, no
-//! search), squeezes ([`crate::stability::HeldGrasp`]) and is tested: success is static and
-//! dynamic stability. A failure says why (the closing, the contacts, the hold or the move).
+//! search), the analysis gives the actuator torques that hold the weight (the held grip of
+//! `orchard_grasp::analysis`, the controller's feed-forward), the hand squeezes
+//! ([`crate::stability::HeldGrasp`]) and is tested: success is static and dynamic stability. A failure says why (the closing, the contacts, the hold or the move).
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use orchard_control::ControlParams;
 use orchard_geometry::GeometryModel;
+use orchard_grasp::analysis::{analyze_grasp, AnalysisOptions, AnalysisParts};
 use orchard_model::HandModel;
 use orchard_object::Object;
 use orchard_planning::plan::{close_at, PlanOptions, PlanTarget};
@@ -195,12 +197,38 @@ pub fn held_grasp(
     let all: Vec<usize> = (0..problem.contacts().len()).collect();
     let problem = subset_problem(&problem, &all, p.friction_scale)?;
     let servo = crate::stability::held::servo_for(setup.model, setup.control, seed)?;
+    // The feed-forward: the actuator torques of the held grip the analysis expects (the grip
+    // optimised under the weight with the held-grip friction safety factor).
+    let analysis = analyze_grasp(
+        &problem,
+        &AnalysisOptions {
+            parts: AnalysisParts::FORCES_ONLY,
+            ..setup.plan_options.analysis
+        },
+    )?;
+    let expected = analysis
+        .held_grip
+        .as_ref()
+        .and_then(|h| h.forces.forces.as_ref())
+        .or(analysis.force_optimization.as_ref().and_then(|r| r.forces.as_ref()));
+    let Some(expected) = expected else {
+        return Ok(Err(format!(
+            "the analysis finds no contact forces that hold the weight ({})",
+            analysis
+                .force_optimization
+                .as_ref()
+                .map(|r| r.status.to_string())
+                .unwrap_or_default()
+        )));
+    };
+    let feedforward: Vec<f64> = expected.actuators.iter().map(|a| a.torque).collect();
     let held = HeldGrasp::new(
         problem,
         closed.closing.actuator_positions.clone(),
         &setup.target.synergy,
         &closed.contact_gaps,
         &servo,
+        (feedforward.len() == servo.actuator_count()).then_some(feedforward),
         closed.hand_from_object,
         setup.target.gravity_h,
         squeeze,

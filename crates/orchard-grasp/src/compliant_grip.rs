@@ -16,7 +16,8 @@
 //!   with every other component zero when `delta_n <= 0` (the contact separates); the other
 //!   transmitted components elastic, `f_j = k_j delta_j`, with the no-slip stiffnesses of the
 //!   Hertz patch at the contact's own normal force (`orchard_contact::hertz::contact_stiffness`,
-//!   Mindlin tangential, torsion, rolling);
+//!   Mindlin tangential, torsion; rolling only with
+//!   [`CompliantGripOptions::rolling_stiffness`], by default the pads roll freely);
 //! - object equilibrium (eq. 22): `G lambda + w = 0`, `w` the external wrench (gravity and
 //!   any extra wrench, about the centre of mass);
 //! - actuator equilibrium: the torque each actuator must exert, `tau_u = A^T J^T lambda`, is
@@ -63,6 +64,11 @@ pub struct CompliantGripOptions {
     /// Force at which a separated contact's non-normal stiffness is evaluated, N (it carries
     /// nothing while separated; the value only shapes the iteration if it re-engages).
     pub floor_force: f64,
+    /// Whether patch contacts resist rolling with the Hertz rolling stiffness. Off by default:
+    /// a finger that turns while it squeezes rolls its pad on the object (the patch shifts by
+    /// a fraction of its size, then the bodies roll), so the rolling moments stay zero and the
+    /// contact acts as a soft finger (forces and torsion).
+    pub rolling_stiffness: bool,
 }
 
 impl Default for CompliantGripOptions {
@@ -73,6 +79,7 @@ impl Default for CompliantGripOptions {
             tolerance: 1e-12,
             stiffness_tolerance: 1e-9,
             floor_force: 1e-3,
+            rolling_stiffness: false,
         }
     }
 }
@@ -377,7 +384,13 @@ pub fn compliant_grip(
         layout.models[i]
             .components()
             .iter()
-            .map(|&c| k6[(c, c)])
+            .map(|&c| {
+                if (c == 3 || c == 4) && !options.rolling_stiffness {
+                    0.0
+                } else {
+                    k6[(c, c)]
+                }
+            })
             .collect()
     };
     let mut stiff: Vec<Vec<f64>> = (0..contacts.len()).map(|i| stiff_at(i, 1.0)).collect();

@@ -6,7 +6,7 @@
 //! The actuators' positions `u` come from `orchard_control::HandServo` (motor, driver, noisy
 //! quantised sensor, feed-forward PID). The servo reference is the grip's equilibrium
 //! `u_eq = u_contact + du_eq` and the feed-forward the torques the grip solution expects,
-//! `tau0 = A^T J^T lambda0` (so the servo law is the solver's `K_u (s - du)`, see
+//! `tau0 = A^T J^T lambda0` (so the servo law is the solver's `K_u (s - du) + tau_ff`, see
 //! `orchard_grasp::compliant_grip`). Contact forces and actuator loads follow linearly from
 //! the actuators' deviation and the extra wrench on the object (object free to move):
 //! `lambda = lambda0 + L_u (u - u_eq) + L_w w_d`, `tau_load = tau0 + M_u (u - u_eq) + M_w w_d`
@@ -58,6 +58,7 @@ pub struct HeldGrasp {
     squeeze: Vec<f64>,
     initial_penetration: Vec<f64>,
     actuator_stiffness: Vec<f64>,
+    feedforward: Option<Vec<f64>>,
     hand_from_object: Isometry3<f64>,
     gravity_h: Vector3<f64>,
     grip: CompliantGrip,
@@ -70,7 +71,8 @@ impl HeldGrasp {
     /// speeds (the squeeze direction), `gaps` each contact's signed distance at first contact
     /// (m; its negative is the initial penetration), `servo` the hand's servos (their
     /// proportional stiffness), `hand_from_object` O in H and `gravity_h` gravity in H
-    /// (m/s², the working orientation).
+    /// (m/s², the working orientation), `feedforward` the actuator torques the grasp analysis
+    /// expects (N m; the controller's feed-forward, `None`: zero).
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         problem: GraspProblem,
@@ -78,6 +80,7 @@ impl HeldGrasp {
         synergy: &ActuatorVector,
         gaps: &[f64],
         servo: &HandServo,
+        feedforward: Option<Vec<f64>>,
         hand_from_object: Isometry3<f64>,
         gravity_h: Vector3<f64>,
         options: &SqueezeOptions,
@@ -109,6 +112,7 @@ impl HeldGrasp {
             &squeeze,
             &actuator_stiffness,
             &initial_penetration,
+            feedforward.as_deref(),
             &options.grip,
             &all,
             1.0,
@@ -119,6 +123,7 @@ impl HeldGrasp {
             squeeze,
             initial_penetration,
             actuator_stiffness,
+            feedforward,
             hand_from_object,
             gravity_h,
             grip,
@@ -138,6 +143,7 @@ impl HeldGrasp {
             &self.squeeze,
             &self.actuator_stiffness,
             &self.initial_penetration,
+            self.feedforward.as_deref(),
             &self.options.grip,
             keep,
             friction_scale,
@@ -192,7 +198,8 @@ impl HeldGrasp {
         }
         u
     }
-    /// The feed-forward of the hold: the grip's actuator torques, N m.
+    /// The feed-forward of the hold: the grip's actuator torques, N m (the analysis' torques
+    /// plus the squeeze's spring torques at the equilibrium).
     pub fn feedforward(&self) -> ActuatorVector {
         ActuatorVector::from_slice(&self.grip.actuator_torques)
     }
@@ -251,6 +258,7 @@ fn solve_grip(
     squeeze: &[f64],
     actuator_stiffness: &[f64],
     initial_penetration: &[f64],
+    feedforward: Option<&[f64]>,
     options: &CompliantGripOptions,
     keep: &[usize],
     friction_scale: f64,
@@ -259,7 +267,7 @@ fn solve_grip(
     let command = GripCommand {
         squeeze: squeeze.to_vec(),
         actuator_stiffness: actuator_stiffness.to_vec(),
-        feedforward_torque: None,
+        feedforward_torque: feedforward.map(<[f64]>::to_vec),
         initial_penetration: Some(keep.iter().map(|&i| initial_penetration[i]).collect()),
         extra_wrench: [0.0; 6],
     };
