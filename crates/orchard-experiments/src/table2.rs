@@ -49,19 +49,10 @@ pub struct Table2Report {
 }
 
 /// Settings of [`run_table2`].
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Table2Options {
     pub plan: PlanOptions,
     pub trials: TrialOptions,
-}
-
-impl Default for Table2Options {
-    fn default() -> Self {
-        Table2Options {
-            plan: PlanOptions::default(),
-            trials: TrialOptions::default(),
-        }
-    }
 }
 
 /// Runs the Table 2 groups of `library` on `objects` (module docs). `progress(done, total)`

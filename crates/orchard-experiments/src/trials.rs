@@ -22,8 +22,8 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::stability::{
-    dynamic_test, static_hold, subset_problem, DynamicOptions, DynamicReport,
-    ExperimentError, HeldGrasp, SqueezeOptions, StaticHoldOptions, StaticHoldReport,
+    dynamic_test, static_hold, subset_problem, DynamicOptions, DynamicReport, ExperimentError,
+    HeldGrasp, SqueezeOptions, StaticHoldOptions, StaticHoldReport,
 };
 
 /// Ranges of the perturbations (paper: not given; the issue's +-2 mm, +-5 deg, +-20 %, +-5 %).
@@ -97,7 +97,13 @@ impl Perturbation {
     pub fn draw(seed: u64, index: usize, ranges: &Perturbations) -> Perturbation {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(index as u64 + 1);
-        let mut sym = |r: f64| if r > 0.0 { rng.random_range(-r..=r) } else { 0.0 };
+        let mut sym = |r: f64| {
+            if r > 0.0 {
+                rng.random_range(-r..=r)
+            } else {
+                0.0
+            }
+        };
         let translation_m = [
             sym(ranges.placement_m),
             sym(ranges.placement_m),
@@ -175,12 +181,15 @@ pub fn held_grasp(
     squeeze: &SqueezeOptions,
     seed: u64,
 ) -> Result<Result<HeldGrasp, String>, ExperimentError> {
-    let mass = setup.object.mass().ok_or_else(|| {
-        ExperimentError::invalid("object.mass", "an object to hold needs a mass")
-    })?;
-    let object = setup.object.clone().with_mass(mass * p.mass_scale).map_err(|e| {
-        ExperimentError::invalid("object.mass", e.to_string())
-    })?;
+    let mass = setup
+        .object
+        .mass()
+        .ok_or_else(|| ExperimentError::invalid("object.mass", "an object to hold needs a mass"))?;
+    let object = setup
+        .object
+        .clone()
+        .with_mass(mass * p.mass_scale)
+        .map_err(|e| ExperimentError::invalid("object.mass", e.to_string()))?;
     let pose = p.apply(&setup.nominal);
     let closed = close_at(
         setup.model,
@@ -210,7 +219,10 @@ pub fn held_grasp(
         .held_grip
         .as_ref()
         .and_then(|h| h.forces.forces.as_ref())
-        .or(analysis.force_optimization.as_ref().and_then(|r| r.forces.as_ref()));
+        .or(analysis
+            .force_optimization
+            .as_ref()
+            .and_then(|r| r.forces.as_ref()));
     let Some(expected) = expected else {
         return Ok(Err(format!(
             "the analysis finds no contact forces that hold the weight ({})",
@@ -257,7 +269,13 @@ pub fn run_trial(
             })
         }
     };
-    let hold = static_hold(setup.model, &held, setup.control, &options.static_hold, seed)?;
+    let hold = static_hold(
+        setup.model,
+        &held,
+        setup.control,
+        &options.static_hold,
+        seed,
+    )?;
     let dynamic = dynamic_test(setup.model, &held, setup.control, &options.dynamic, seed)?;
     let mut reasons = Vec::new();
     if let Some(f) = &hold.failure {
@@ -295,7 +313,11 @@ pub fn summarise(trials: Vec<Trial>) -> TrialsReport {
     let successes = trials.iter().filter(|t| t.success).count();
     let failures = trials
         .iter()
-        .filter_map(|t| t.reason.as_ref().map(|r| format!("trial {}: {r}", t.index + 1)))
+        .filter_map(|t| {
+            t.reason
+                .as_ref()
+                .map(|r| format!("trial {}: {r}", t.index + 1))
+        })
         .collect();
     TrialsReport {
         success_rate: if trials.is_empty() {

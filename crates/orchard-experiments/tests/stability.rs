@@ -40,7 +40,8 @@ fn fixture() -> &'static Fixture {
             .validate_for(&model)
             .unwrap();
         let target = plan_target(&gesture, &object).unwrap();
-        let plan = plan_grasp(&model, &geometry, &target, &object, &PlanOptions::default()).unwrap();
+        let plan =
+            plan_grasp(&model, &geometry, &target, &object, &PlanOptions::default()).unwrap();
         assert!(plan.status.is_stable(), "{}", plan.status);
         let control = ControlParams::builtin();
         let nominal = plan.hand_from_object();
@@ -92,8 +93,18 @@ fn friction_utilisation(held: &HeldGrasp) -> f64 {
 #[test]
 fn a_60_s_hold_judges_the_loaded_actuators_by_the_20_percent_rule_it_reports() {
     let f = fixture();
-    assert_eq!(f.held.grip().status, orchard_grasp::CompliantGripStatus::Holds);
-    let r = static_hold(&f.model, &f.held, &f.control, &StaticHoldOptions::default(), 3).unwrap();
+    assert_eq!(
+        f.held.grip().status,
+        orchard_grasp::CompliantGripStatus::Holds
+    );
+    let r = static_hold(
+        &f.model,
+        &f.held,
+        &f.control,
+        &StaticHoldOptions::default(),
+        3,
+    )
+    .unwrap();
     assert!((r.simulated_s - 60.5).abs() < 1e-6);
     assert!(r.slips.is_empty(), "{:?}", r.slips);
     let judged: Vec<&ActuatorCurrent> = r.actuators.iter().filter(|a| a.judged).collect();
@@ -224,13 +235,19 @@ fn perturbed_trials_repeat_for_a_seed_and_stay_within_their_ranges() {
     for k in 0..20 {
         let p = Perturbation::draw(7, k, &ranges);
         assert_eq!(p, Perturbation::draw(7, k, &ranges));
-        assert!(p.translation_m.iter().all(|t| t.abs() <= ranges.placement_m));
+        assert!(p
+            .translation_m
+            .iter()
+            .all(|t| t.abs() <= ranges.placement_m));
         let angle = nalgebra::Vector3::from(p.rotation_rad).norm();
         assert!(angle <= ranges.rotation_rad + 1e-12);
         assert!((p.friction_scale - 1.0).abs() <= ranges.friction);
         assert!((p.mass_scale - 1.0).abs() <= ranges.mass);
     }
-    assert_ne!(Perturbation::draw(7, 0, &ranges), Perturbation::draw(7, 1, &ranges));
+    assert_ne!(
+        Perturbation::draw(7, 0, &ranges),
+        Perturbation::draw(7, 1, &ranges)
+    );
     let setup = TrialSetup {
         model: &f.model,
         geometry: &f.geometry,
@@ -269,4 +286,74 @@ fn world_frame_of_the_dynamic_test_is_right_handed_with_z_against_gravity() {
         assert!(x.dot(&z).abs() < 1e-12 && x.dot(&y).abs() < 1e-12);
         assert!((x.cross(&y) - z).norm() < 1e-12);
     }
+}
+
+#[test]
+fn table2_runs_nine_groups_with_rates_reasons_and_the_paper_side_by_side() {
+    use orchard_experiments::table2::{run_table2, Table2Options};
+    let model = orchard_hand();
+    let lib = GestureLibrary::builtin();
+    let objects = orchard_object::builtin_objects();
+    let control = ControlParams::builtin();
+    let options = Table2Options {
+        trials: TrialOptions {
+            trials: 1,
+            seed: 2,
+            static_hold: StaticHoldOptions {
+                duration_s: 1.0,
+                ..StaticHoldOptions::default()
+            },
+            ..TrialOptions::default()
+        },
+        ..Table2Options::default()
+    };
+    let calls = std::cell::Cell::new(0);
+    let r = run_table2(
+        &model,
+        &lib,
+        &objects,
+        &control,
+        &options,
+        &|done, total| {
+            assert!(done <= total);
+            calls.set(calls.get() + 1);
+        },
+    )
+    .unwrap();
+    assert_eq!(r.groups.len(), 9);
+    assert_eq!(calls.get(), 9 * 2);
+    for g in &r.groups {
+        assert!((0.0..=1.0).contains(&g.success_rate));
+        assert_eq!(g.trials.len(), 1);
+        assert_eq!(
+            g.failures.len(),
+            g.trials.iter().filter(|t| !t.success).count()
+        );
+        assert!(g.failures.iter().all(|f| f.starts_with("trial 1: ")));
+        let paper = if g.group == "g" { 0.0 } else { 1.0 };
+        assert_eq!(g.paper_success_rate, paper, "{}", g.group);
+    }
+    let json = serde_json::to_value(&r).unwrap();
+    for key in [
+        "group",
+        "gesture",
+        "object",
+        "success_rate",
+        "paper_success_rate",
+        "trials",
+        "failures",
+    ] {
+        assert!(json["groups"][0].get(key).is_some(), "{key}");
+    }
+    eprintln!(
+        "{}",
+        r.groups
+            .iter()
+            .map(|g| format!(
+                "{} {} {}: S = {} ({:?})",
+                g.group, g.gesture, g.object, g.success_rate, g.failures
+            ))
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
 }

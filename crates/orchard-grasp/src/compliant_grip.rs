@@ -158,7 +158,11 @@ impl std::fmt::Display for CompliantGripStatus {
         match self {
             CompliantGripStatus::Holds => f.write_str("holds"),
             CompliantGripStatus::Separated { contacts } => {
-                write!(f, "holds, with separated contacts ({})", contacts.join(", "))
+                write!(
+                    f,
+                    "holds, with separated contacts ({})",
+                    contacts.join(", ")
+                )
             }
             CompliantGripStatus::Slips { contacts } => {
                 write!(f, "slips at {}", contacts.join(", "))
@@ -351,11 +355,12 @@ pub fn compliant_grip(
     for (i, model) in grasp.models().iter().enumerate() {
         let comps = model.components();
         let kn = comps.iter().position(|&c| c == 2).ok_or_else(|| {
-            GraspError::invalid(format!("problem.contacts[{i}].model"), "no normal component")
+            GraspError::invalid(
+                format!("problem.contacts[{i}].model"),
+                "no normal component",
+            )
         })?;
-        layout
-            .contacts
-            .push((grasp.offsets()[i], comps.len(), kn));
+        layout.contacts.push((grasp.offsets()[i], comps.len(), kn));
     }
     let g = grasp.matrix().clone();
     let ja = &hand.jacobian * &hand.coupling;
@@ -529,7 +534,11 @@ pub fn compliant_grip(
         let change = new
             .iter()
             .zip(&stiff)
-            .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs() / y.abs().max(1e-300)))
+            .flat_map(|(a, b)| {
+                a.iter()
+                    .zip(b)
+                    .map(|(x, y)| (x - y).abs() / y.abs().max(1e-300))
+            })
             .fold(0.0, f64::max);
         stiff = new;
         settled = change <= options.stiffness_tolerance;

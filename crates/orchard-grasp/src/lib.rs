@@ -43,6 +43,10 @@ pub mod stiffness;
 pub mod wrench;
 
 pub use analysis::{analyze_grasp, AnalysisOptions, ContactLimits, GraspAnalysis};
+pub use compliant_grip::{
+    compliant_grip, CompliantContact, CompliantGrip, CompliantGripOptions, CompliantGripStatus,
+    ContactState, GripCommand, GripLinearization,
+};
 pub use cones::{cone_margin, friction_utilisation, DEFAULT_EDGES};
 pub use error::GraspError;
 pub use force_closure::{
@@ -62,7 +66,3 @@ pub use stiffness::{
     disturbance_response, grasp_stiffness, DisturbanceResponse, GraspStiffness, StiffnessStatus,
 };
 pub use wrench::gravity_and_inertia_wrench;
-pub use compliant_grip::{
-    compliant_grip, CompliantContact, CompliantGrip, CompliantGripOptions, CompliantGripStatus,
-    ContactState, GripCommand, GripLinearization,
-};

@@ -101,11 +101,17 @@ pub fn dynamic_test(
         ("distance_m", options.distance_m),
     ] {
         if !(v.is_finite() && v > 0.0) {
-            return Err(ExperimentError::invalid(name, format!("must be finite and > 0, got {v}")));
+            return Err(ExperimentError::invalid(
+                name,
+                format!("must be finite and > 0, got {v}"),
+            ));
         }
     }
     if !(options.settle_s.is_finite() && options.settle_s >= 0.0) {
-        return Err(ExperimentError::invalid("settle_s", "must be finite and >= 0"));
+        return Err(ExperimentError::invalid(
+            "settle_s",
+            "must be finite and >= 0",
+        ));
     }
     let move_s = (2.0 * options.distance_m / options.acceleration).sqrt();
     let axes = world_axes_h(held.gravity_h());
@@ -114,11 +120,22 @@ pub fn dynamic_test(
     let reference = held.reference();
     let feedforward = held.feedforward();
     let mut directions = Vec::with_capacity(6);
-    for (d, (axis, sign)) in [(0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0), (2, 1.0), (2, -1.0)]
-        .into_iter()
-        .enumerate()
+    for (d, (axis, sign)) in [
+        (0, 1.0),
+        (0, -1.0),
+        (1, 1.0),
+        (1, -1.0),
+        (2, 1.0),
+        (2, -1.0),
+    ]
+    .into_iter()
+    .enumerate()
     {
-        let label = format!("{}{}_w", if sign > 0.0 { '+' } else { '-' }, ["x", "y", "z"][axis]);
+        let label = format!(
+            "{}{}_w",
+            if sign > 0.0 { '+' } else { '-' },
+            ["x", "y", "z"][axis]
+        );
         let a_h = axes[axis] * (sign * options.acceleration);
         let a_o = r_oh * a_h;
         let inertial = DVector::from_column_slice(&[
@@ -173,7 +190,12 @@ pub fn dynamic_test(
                     .filter(|(m, _)| **m <= 0.0)
                     .map(|(_, c)| c.name.clone())
                     .collect();
-                if let Some(m) = margins.iter().copied().filter(|m| m.is_finite()).reduce(f64::min) {
+                if let Some(m) = margins
+                    .iter()
+                    .copied()
+                    .filter(|m| m.is_finite())
+                    .reduce(f64::min)
+                {
                     least = least.min(m);
                 }
                 if !out.is_empty() {
@@ -205,11 +227,17 @@ pub fn dynamic_test(
             reason,
         });
     }
-    let failures: Vec<String> = directions
+    let mut failures: Vec<String> = directions
         .iter()
         .filter(|d| !d.holds)
-        .map(|d| d.reason.clone().unwrap_or_else(|| format!("{}: fails", d.label)))
+        .map(|d| {
+            d.reason
+                .clone()
+                .unwrap_or_else(|| format!("{}: fails", d.label))
+        })
         .collect();
+    // A grip that could not be moved at all fails every direction for the same reason.
+    failures.dedup();
     Ok(DynamicReport {
         stable: failures.is_empty(),
         move_s,

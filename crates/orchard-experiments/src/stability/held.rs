@@ -89,7 +89,11 @@ impl HeldGrasp {
         if first_contact.len() != n || synergy.len() != n {
             return Err(ExperimentError::invalid(
                 "first_contact/synergy",
-                format!("{} and {} values for {n} actuators", first_contact.len(), synergy.len()),
+                format!(
+                    "{} and {} values for {n} actuators",
+                    first_contact.len(),
+                    synergy.len()
+                ),
             ));
         }
         if !(options.squeeze_rad.is_finite() && options.squeeze_rad >= 0.0) {
@@ -98,25 +102,36 @@ impl HeldGrasp {
                 format!("must be finite and >= 0, got {}", options.squeeze_rad),
             ));
         }
-        let top = synergy.as_slice().iter().fold(0.0_f64, |a, b| a.max(b.abs()));
+        let top = synergy
+            .as_slice()
+            .iter()
+            .fold(0.0_f64, |a, b| a.max(b.abs()));
         let squeeze: Vec<f64> = synergy
             .as_slice()
             .iter()
-            .map(|v| if top > 0.0 { options.squeeze_rad * v / top } else { 0.0 })
+            .map(|v| {
+                if top > 0.0 {
+                    options.squeeze_rad * v / top
+                } else {
+                    0.0
+                }
+            })
             .collect();
-        let actuator_stiffness = servo.servo_stiffness().actuator_stiffness().as_slice().to_vec();
+        let actuator_stiffness = servo
+            .servo_stiffness()
+            .actuator_stiffness()
+            .as_slice()
+            .to_vec();
         let initial_penetration: Vec<f64> = gaps.iter().map(|g| -g).collect();
         let all: Vec<usize> = (0..problem.contacts().len()).collect();
-        let grip = solve_grip(
-            &problem,
-            &squeeze,
-            &actuator_stiffness,
-            &initial_penetration,
-            feedforward.as_deref(),
-            &options.grip,
-            &all,
-            1.0,
-        )?;
+        let command = GripCommand {
+            squeeze: squeeze.clone(),
+            actuator_stiffness: actuator_stiffness.clone(),
+            feedforward_torque: feedforward.clone(),
+            initial_penetration: Some(initial_penetration.clone()),
+            extra_wrench: [0.0; 6],
+        };
+        let grip = solve_grip(&problem, &command, &options.grip, &all, 1.0)?;
         Ok(HeldGrasp {
             problem,
             first_contact,
@@ -138,12 +153,16 @@ impl HeldGrasp {
         keep: &[usize],
         friction_scale: f64,
     ) -> Result<CompliantGrip, ExperimentError> {
+        let command = GripCommand {
+            squeeze: self.squeeze.clone(),
+            actuator_stiffness: self.actuator_stiffness.clone(),
+            feedforward_torque: self.feedforward.clone(),
+            initial_penetration: Some(self.initial_penetration.clone()),
+            extra_wrench: [0.0; 6],
+        };
         solve_grip(
             &self.problem,
-            &self.squeeze,
-            &self.actuator_stiffness,
-            &self.initial_penetration,
-            self.feedforward.as_deref(),
+            &command,
             &self.options.grip,
             keep,
             friction_scale,
@@ -244,7 +263,11 @@ pub fn subset_problem(
     let mut hand = hand.clone();
     hand.jacobian = jacobian;
     let mut p = GraspProblem::new(problem.object().clone(), kept)?
-        .with_contact_names(keep.iter().map(|&i| problem.contact_names()[i].clone()).collect())?
+        .with_contact_names(
+            keep.iter()
+                .map(|&i| problem.contact_names()[i].clone())
+                .collect(),
+        )?
         .with_contact_hertz(keep.iter().map(|&i| problem.contact_hertz()[i]).collect())?
         .with_hand(hand)?;
     if let Some(g) = problem.gravity() {
@@ -253,23 +276,23 @@ pub fn subset_problem(
     Ok(p)
 }
 
+/// `command` holds every contact's initial penetration; the grip of the contacts `keep`.
 fn solve_grip(
     problem: &GraspProblem,
-    squeeze: &[f64],
-    actuator_stiffness: &[f64],
-    initial_penetration: &[f64],
-    feedforward: Option<&[f64]>,
+    command: &GripCommand,
     options: &CompliantGripOptions,
     keep: &[usize],
     friction_scale: f64,
 ) -> Result<CompliantGrip, ExperimentError> {
     let sub = subset_problem(problem, keep, friction_scale)?;
+    let all = command.initial_penetration.as_deref().unwrap_or(&[]);
     let command = GripCommand {
-        squeeze: squeeze.to_vec(),
-        actuator_stiffness: actuator_stiffness.to_vec(),
-        feedforward_torque: feedforward.map(<[f64]>::to_vec),
-        initial_penetration: Some(keep.iter().map(|&i| initial_penetration[i]).collect()),
-        extra_wrench: [0.0; 6],
+        initial_penetration: Some(
+            keep.iter()
+                .map(|&i| all.get(i).copied().unwrap_or(0.0))
+                .collect(),
+        ),
+        ..command.clone()
     };
     Ok(compliant_grip(&sub, &command, options)?)
 }

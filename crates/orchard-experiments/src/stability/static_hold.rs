@@ -9,7 +9,7 @@
 //! instantaneous current by several mA), the initial value being the first window after
 //! `settle_s`. Actuators whose initial current is below `min_current_a` carry no load (their
 //! fingers do not touch or are not squeezed) and are not judged: +-20 % of nothing is a band
-//! the noise alone leaves (a departure from the print, which gives no floor).
+//! the noise alone leaves (the print gives no floor; docs/paper-notes.md, defaults).
 //!
 //! Next to it, the slips the model saw ([`crate::stability::held`]): a contact leaving its
 //! friction constraint is reported (and the grip re-solved without it), and counts as a
@@ -74,7 +74,10 @@ impl StaticHoldOptions {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(ExperimentError::invalid(name, format!("must be finite and > 0, got {v}")))
+                Err(ExperimentError::invalid(
+                    name,
+                    format!("must be finite and > 0, got {v}"),
+                ))
             }
         };
         pos("duration_s", self.duration_s)?;
@@ -87,7 +90,10 @@ impl StaticHoldOptions {
             ("disturbance_fraction", self.disturbance_fraction),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(ExperimentError::invalid(name, format!("must be finite and >= 0, got {v}")));
+                return Err(ExperimentError::invalid(
+                    name,
+                    format!("must be finite and >= 0, got {v}"),
+                ));
             }
         }
         Ok(())
@@ -201,8 +207,9 @@ pub(crate) fn resolve_after_slip(
             s if unusable(s) => return Ok(Err(format!("the remaining contacts: {s}"))),
             s => {
                 let status = s.to_string();
-                return Ok(LinearGrip::new(held, grip, keep)
-                    .ok_or_else(|| format!("the remaining contacts ({status}) do not restrain the object")));
+                return Ok(LinearGrip::new(held, grip, keep).ok_or_else(|| {
+                    format!("the remaining contacts ({status}) do not restrain the object")
+                }));
             }
         }
     }
@@ -236,8 +243,9 @@ pub(crate) fn starting_grip(
         }
         _ => {
             let status = grip.status.to_string();
-            Ok(LinearGrip::new(held, grip, all)
-                .ok_or_else(|| format!("the squeezed grip ({status}) does not restrain the object")))
+            Ok(LinearGrip::new(held, grip, all).ok_or_else(|| {
+                format!("the squeezed grip ({status}) does not restrain the object")
+            }))
         }
     }
 }
@@ -280,7 +288,10 @@ pub fn static_hold(
     let mut grip = match starting_grip(held, &mut slips)? {
         Ok(g) => Some(g),
         Err(reason) => {
-            failure = Some(StaticFailure::Dropped { time_s: 0.0, reason });
+            failure = Some(StaticFailure::Dropped {
+                time_s: 0.0,
+                reason,
+            });
             None
         }
     };
@@ -317,8 +328,10 @@ pub fn static_hold(
             .map(|(i, _)| i)
             .collect();
         if !slipping.is_empty() {
-            let contacts: Vec<String> =
-                slipping.iter().map(|&i| g.grip.contacts[i].name.clone()).collect();
+            let contacts: Vec<String> = slipping
+                .iter()
+                .map(|&i| g.grip.contacts[i].name.clone())
+                .collect();
             let keep = g.keep.clone();
             let r = resolve_after_slip(held, keep, slipping)?;
             slips.push(SlipEvent {
@@ -327,7 +340,10 @@ pub fn static_hold(
                 outcome: outcome_text(&r),
             });
             if failure.is_none() {
-                failure = Some(StaticFailure::Slip { time_s: t, contacts });
+                failure = Some(StaticFailure::Slip {
+                    time_s: t,
+                    contacts,
+                });
             }
             match r {
                 Ok(new) => {
@@ -340,7 +356,12 @@ pub fn static_hold(
                     break;
                 }
             }
-        } else if let Some(m) = margins.iter().copied().filter(|m| m.is_finite()).reduce(f64::min) {
+        } else if let Some(m) = margins
+            .iter()
+            .copied()
+            .filter(|m| m.is_finite())
+            .reduce(f64::min)
+        {
             least = Some(least.map_or(m, |x: f64| x.min(m)));
         }
         let g = grip.as_ref().expect("still held");
@@ -395,7 +416,11 @@ pub fn static_hold(
                 name: names[a].clone(),
                 initial_a: init,
                 min_a: w.iter().copied().fold(f64::INFINITY, f64::min).min(init),
-                max_a: w.iter().copied().fold(f64::NEG_INFINITY, f64::max).max(init),
+                max_a: w
+                    .iter()
+                    .copied()
+                    .fold(f64::NEG_INFINITY, f64::max)
+                    .max(init),
                 max_relative_deviation: dev,
                 judged,
             }

@@ -121,7 +121,9 @@ fn command(n: usize, squeeze: f64) -> GripCommand {
 /// The force on the object of contact `c` in the object frame, from its reported wrench.
 fn force_o(p: &GraspProblem, i: usize, c: &CompliantContact) -> Vector3<f64> {
     let f = &p.contacts()[i].frame;
-    f.t.into_inner() * c.wrench[0] + f.tau.into_inner() * c.wrench[1] + f.n.into_inner() * c.wrench[2]
+    f.t.into_inner() * c.wrench[0]
+        + f.tau.into_inner() * c.wrench[1]
+        + f.n.into_inner() * c.wrench[2]
 }
 
 #[test]
@@ -236,7 +238,13 @@ fn weight_along_the_grip_axis_lifts_the_upper_finger_off_and_the_lower_one_carri
 #[test]
 fn too_little_friction_for_the_weight_is_reported_as_slip_at_both_fingers() {
     let dirs = [Vector3::x(), -Vector3::x()];
-    let p = problem(&dirs, &[LEVER; 2], 0.05, 0.138, Vector3::new(0.0, -9.81, 0.0));
+    let p = problem(
+        &dirs,
+        &[LEVER; 2],
+        0.05,
+        0.138,
+        Vector3::new(0.0, -9.81, 0.0),
+    );
     let grip = compliant_grip(&p, &command(2, 0.1), &CompliantGripOptions::default()).unwrap();
     // mu f_n = 0.05 * 1.7 N < half the weight 0.68 N.
     assert_eq!(
@@ -252,7 +260,13 @@ fn too_little_friction_for_the_weight_is_reported_as_slip_at_both_fingers() {
 #[test]
 fn without_squeeze_nothing_holds_the_weight_and_the_status_says_so() {
     let dirs = [Vector3::x(), -Vector3::x()];
-    let p = problem(&dirs, &[LEVER; 2], 0.8, 0.138, Vector3::new(0.0, -9.81, 0.0));
+    let p = problem(
+        &dirs,
+        &[LEVER; 2],
+        0.8,
+        0.138,
+        Vector3::new(0.0, -9.81, 0.0),
+    );
     let grip = compliant_grip(&p, &command(2, 0.0), &CompliantGripOptions::default()).unwrap();
     assert!(
         matches!(grip.status, CompliantGripStatus::NotConverged { .. }),
@@ -268,7 +282,13 @@ fn linearization_predicts_the_change_of_a_re_solved_grip() {
             Vector3::new(a.cos(), a.sin(), 0.2 * k as f64).normalize()
         })
         .collect();
-    let p = problem(&dirs, &[0.05, 0.06, 0.045], 1.0, 0.15, Vector3::new(0.0, 0.0, -9.81));
+    let p = problem(
+        &dirs,
+        &[0.05, 0.06, 0.045],
+        1.0,
+        0.15,
+        Vector3::new(0.0, 0.0, -9.81),
+    );
     let cmd = command(3, 0.1);
     let base = compliant_grip(&p, &cmd, &CompliantGripOptions::default()).unwrap();
     assert!(base.status.holds());
@@ -295,7 +315,13 @@ fn linearization_predicts_the_change_of_a_re_solved_grip() {
 
 #[test]
 fn squeeze_of_the_wrong_length_is_an_error_naming_it() {
-    let p = problem(&[Vector3::x(), -Vector3::x()], &[LEVER; 2], 0.8, 0.1, Vector3::zeros());
+    let p = problem(
+        &[Vector3::x(), -Vector3::x()],
+        &[LEVER; 2],
+        0.8,
+        0.1,
+        Vector3::zeros(),
+    );
     let mut cmd = command(2, 0.1);
     cmd.squeeze = vec![0.1];
     let e = compliant_grip(&p, &cmd, &CompliantGripOptions::default()).unwrap_err();
