@@ -16,6 +16,9 @@
 //!   paper's Figure 1), the Table 2 groups and the Table 3 forces, resolved against a hand model
 //!   into actuator-space preshapes and closing synergies.
 //!
+//! - [`mod@range`]: the graspable range, every gesture planned on citrus spheres of a sweep of
+//!   diameters (paper section 5.1), the smallest and largest diameter with a stable gesture.
+//!
 //! Units SI (m, N, N m, rad, kg, A); frames named in field names (`_h`: hand frame H, `_link`:
 //! a link frame, `_object`: the object frame, centred on the sphere and aligned with H).
 //!
@@ -45,6 +48,7 @@ pub mod gesture_plan;
 pub mod hand_object;
 pub mod paper;
 pub mod plan;
+pub mod range;
 pub mod search;
 
 pub use error::PlanningError;

@@ -5,6 +5,7 @@ use clap::{CommandFactory, Parser, Subcommand};
 use crate::output::OutputMode;
 
 pub mod demo;
+pub mod experiments;
 pub mod fk;
 pub mod gestures;
 pub mod grasp;
@@ -42,7 +43,10 @@ pub enum Command {
     Workspace(workspace::WorkspaceArgs),
     /// The Kapandji opposition test of the thumb: score and per-level results.
     Kapandji(kapandji::KapandjiArgs),
-    /// The main job on built-in defaults: model summary, Kapandji score, workspace figure, grasp.
+    /// The main job: the paper's experiments in simulation (Kapandji, workspace, Tables 2 and 3,
+    /// graspable range, joint control) in one report (Markdown, HTML, figures, results.json).
+    Experiments(experiments::ExperimentsArgs),
+    /// A tour on built-in defaults: model summary, Kapandji score, workspace figure, grasp.
     Demo(demo::DemoArgs),
     /// One Hertz contact: patch size, pressures, stiffnesses, torsional limit, bruise check.
     Hertz(hertz::HertzArgs),
@@ -81,6 +85,7 @@ pub fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Ik(a) => ik::run(a, out),
         Command::Workspace(a) => workspace::run(a, out),
         Command::Kapandji(a) => kapandji::run(a, out),
+        Command::Experiments(a) => experiments::run(a, out),
         Command::Demo(a) => demo::run(a, out),
         Command::Hertz(a) => hertz::run(a, out),
         Command::Grasp(a) => grasp::run(a, out),
