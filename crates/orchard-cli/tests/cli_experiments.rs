@@ -20,7 +20,16 @@ fn temp_dir(name: &str) -> std::path::PathBuf {
 fn quick_experiments_write_the_report_figures_and_results_json() {
     let dir = temp_dir("experiments");
     let o = bin()
-        .args(["experiments", "--quick", "--seed", "3", "--trials", "2", "--json", "--out"])
+        .args([
+            "experiments",
+            "--quick",
+            "--seed",
+            "3",
+            "--trials",
+            "2",
+            "--json",
+            "--out",
+        ])
         .arg(&dir)
         .output()
         .unwrap();
@@ -32,16 +41,34 @@ fn quick_experiments_write_the_report_figures_and_results_json() {
     let printed: Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
     let text = std::fs::read_to_string(dir.join("results.json")).unwrap();
     let results: Value = serde_json::from_str(&text).expect("results.json is JSON");
-    for key in ["kapandji", "workspace", "control", "table2", "table3", "range"] {
+    for key in [
+        "kapandji",
+        "workspace",
+        "control",
+        "table2",
+        "table3",
+        "range",
+    ] {
         assert!(results.get(key).is_some(), "results.json lacks {key}");
-        assert_eq!(results[key], printed[key], "{key} differs between stdout and the file");
+        assert_eq!(
+            results[key], printed[key],
+            "{key} differs between stdout and the file"
+        );
     }
     assert_eq!(results["seed"], 3);
     assert_eq!(results["trials"], 2);
     let groups = results["table2"]["groups"].as_array().unwrap();
     assert_eq!(groups.len(), 9);
     for g in groups {
-        for k in ["group", "gesture", "object", "success_rate", "paper_success_rate", "trials", "failures"] {
+        for k in [
+            "group",
+            "gesture",
+            "object",
+            "success_rate",
+            "paper_success_rate",
+            "trials",
+            "failures",
+        ] {
             assert!(g.get(k).is_some(), "table2 group lacks {k}: {g}");
         }
         let s = g["success_rate"].as_f64().unwrap();
@@ -66,7 +93,12 @@ fn quick_experiments_write_the_report_figures_and_results_json() {
         let len = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
         assert!(len > 0, "{} missing or empty", path.display());
     }
-    for f in ["report.md", "report.html", "figure16_four_finger_grasp.svg", "step_responses.png"] {
+    for f in [
+        "report.md",
+        "report.html",
+        "figure16_four_finger_grasp.svg",
+        "step_responses.png",
+    ] {
         assert!(dir.join(f).exists(), "{f} not written");
     }
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();

@@ -183,8 +183,7 @@ pub fn control_experiment(
                         durations: options.durations,
                     };
                     let trajectory = Trajectory::gesture(model, &spec).map_err(RunError::input)?;
-                    let mut servo =
-                        HandServo::new(model, params, seed).map_err(RunError::input)?;
+                    let mut servo = HandServo::new(model, params, seed).map_err(RunError::input)?;
                     let trace = servo
                         .follow(&trajectory, &hold, options.record_every, |t, _, load| {
                             let w = trajectory.feedforward_weight(t);

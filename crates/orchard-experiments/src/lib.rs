@@ -17,4 +17,6 @@ pub mod run;
 pub mod spearman;
 pub mod table3;
 
-pub use run::{run_experiments, ExperimentOptions, ExperimentsReport, NoProgress, Progress, RunError};
+pub use run::{
+    run_experiments, ExperimentOptions, ExperimentsReport, NoProgress, Progress, RunError,
+};

@@ -93,7 +93,10 @@ pub fn range_chart(section: &RangeSection) -> orchard_figures::LineChart {
             label: "paper 90 mm".into(),
         },
     ];
-    for (d, what) in [(s.min_diameter_m, "model min"), (s.max_diameter_m, "model max")] {
+    for (d, what) in [
+        (s.min_diameter_m, "model min"),
+        (s.max_diameter_m, "model max"),
+    ] {
         if let Some(d) = d {
             x_refs.push(orchard_figures::RefLine {
                 value: d * mm,

@@ -108,7 +108,10 @@ impl ExperimentOptions {
                 min_diameter_m: 0.030,
                 max_diameter_m: 0.090,
                 step_m: 0.030,
-                gestures: Some(vec!["three_finger_pinch".into(), "four_finger_grasp".into()]),
+                gestures: Some(vec![
+                    "three_finger_pinch".into(),
+                    "four_finger_grasp".into(),
+                ]),
                 plan: plan.clone(),
             },
             plan,
@@ -318,7 +321,9 @@ pub fn run_experiments(
     let t = Instant::now();
     let columns = library.table3().map_or(0, |t| t.columns().len());
     progress.stage("table 3", columns as u64);
-    let t3 = table3(model, &library, &objects, &plan_options, &|| progress.advance(1))?;
+    let t3 = table3(model, &library, &objects, &plan_options, &|| {
+        progress.advance(1)
+    })?;
     timings.insert("table3".to_string(), t.elapsed().as_secs_f64());
 
     // Range.

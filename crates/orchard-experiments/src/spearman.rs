@@ -50,7 +50,10 @@ mod tests {
 
     #[test]
     fn tied_values_share_their_mean_rank() {
-        assert_eq!(average_ranks(&[3.0, 1.0, 2.0, 2.0]), vec![4.0, 1.0, 2.5, 2.5]);
+        assert_eq!(
+            average_ranks(&[3.0, 1.0, 2.0, 2.0]),
+            vec![4.0, 1.0, 2.5, 2.5]
+        );
         assert_eq!(average_ranks(&[5.0, 5.0, 5.0]), vec![2.0, 2.0, 2.0]);
     }
 

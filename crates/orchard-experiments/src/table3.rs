@@ -204,7 +204,9 @@ fn plan_orange(
         .shape()
         .ok_or_else(|| RunError::Input(format!("object {}: no shape", object.name())))?;
     let rotation = UnitQuaternion::rotation_between(&long_axis(shape), &Vector3::y())
-        .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.5 * std::f64::consts::PI));
+        .unwrap_or_else(|| {
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.5 * std::f64::consts::PI)
+        });
     let placement = g.placement();
     let dir = placement.direction_h.into_inner();
     let extent = shape
@@ -220,7 +222,10 @@ fn plan_orange(
 }
 
 fn observations(rows: &[Table3Gesture]) -> Observations {
-    let pinches: Vec<&Table3Gesture> = rows.iter().filter(|r| r.grasp_type == "precision").collect();
+    let pinches: Vec<&Table3Gesture> = rows
+        .iter()
+        .filter(|r| r.grasp_type == "precision")
+        .collect();
     let envelopes: Vec<&Table3Gesture> = rows.iter().filter(|r| r.grasp_type == "power").collect();
     let force = |r: &Table3Gesture, i: usize, model: bool| {
         if model {
@@ -241,7 +246,13 @@ fn observations(rows: &[Table3Gesture]) -> Observations {
             .map(|r| if model { r.model_max_n } else { r.paper_max_n })
             .fold(0.0, f64::max)
     };
-    let total = |r: &Table3Gesture, model: bool| if model { r.model_total_n } else { r.paper_total_n };
+    let total = |r: &Table3Gesture, model: bool| {
+        if model {
+            r.model_total_n
+        } else {
+            r.paper_total_n
+        }
+    };
     let totals = |model: bool| {
         !pinches.is_empty()
             && !envelopes.is_empty()
@@ -366,11 +377,17 @@ pub fn table3(
         let listed: Vec<&SiteRow> = sites.iter().filter(|s| s.paper_n.is_some()).collect();
         let rho = spearman(
             &listed.iter().map(|s| s.model_n).collect::<Vec<_>>(),
-            &listed.iter().map(|s| s.paper_n.unwrap_or(0.0)).collect::<Vec<_>>(),
+            &listed
+                .iter()
+                .map(|s| s.paper_n.unwrap_or(0.0))
+                .collect::<Vec<_>>(),
         );
         let rho_all = spearman(
             &sites.iter().map(|s| s.model_n).collect::<Vec<_>>(),
-            &sites.iter().map(|s| s.paper_n.unwrap_or(0.0)).collect::<Vec<_>>(),
+            &sites
+                .iter()
+                .map(|s| s.paper_n.unwrap_or(0.0))
+                .collect::<Vec<_>>(),
         );
         let paper_total: f64 = listed.iter().filter_map(|s| s.paper_n).sum();
         let capacity = mu * paper_total;
@@ -433,7 +450,10 @@ pub fn table3(
 /// Figure 16: per gesture, grouped bars of the model's and the measured force at each site.
 pub fn figure16_chart(row: &Table3Gesture) -> orchard_figures::BarChart {
     orchard_figures::BarChart {
-        title: format!("Table 3 / Figure 16: {} on the navel orange", row.paper_label),
+        title: format!(
+            "Table 3 / Figure 16: {} on the navel orange",
+            row.paper_label
+        ),
         x_label: "contact site (Table 3 serial number)".into(),
         y_label: "normal force (N)".into(),
         groups: row

@@ -96,7 +96,9 @@ pub fn citrus_density(
     if fruit.is_empty() {
         return Err(PlanningError::invalid(
             "table2",
-            format!("no Table 2 object is a sphere of material {CITRUS_MATERIAL}: no citrus density"),
+            format!(
+                "no Table 2 object is a sphere of material {CITRUS_MATERIAL}: no citrus density"
+            ),
         ));
     }
     let mass: f64 = fruit.iter().map(|f| f.mass_kg).sum();

@@ -12,7 +12,12 @@ fn the_citrus_density_pools_the_four_table2_citrus() {
     names.sort();
     assert_eq!(
         names,
-        ["large_citrus_61", "small_citrus_38", "small_citrus_58", "ugly_orange_90"]
+        [
+            "large_citrus_61",
+            "small_citrus_38",
+            "small_citrus_58",
+            "ugly_orange_90"
+        ]
     );
     // Independently from Table 2: 40 + 138 + 283 + 132 g in spheres of 38, 61, 90, 58 mm.
     let volume: f64 = [0.038f64, 0.061, 0.090, 0.058]
@@ -21,7 +26,11 @@ fn the_citrus_density_pools_the_four_table2_citrus() {
         .sum();
     let expected = (0.040 + 0.138 + 0.283 + 0.132) / volume;
     assert!((d.density_kg_m3 - expected).abs() < 1e-9 * expected);
-    assert!((900.0..980.0).contains(&d.density_kg_m3), "{}", d.density_kg_m3);
+    assert!(
+        (900.0..980.0).contains(&d.density_kg_m3),
+        "{}",
+        d.density_kg_m3
+    );
 }
 
 #[test]
@@ -46,7 +55,11 @@ fn the_default_sweep_runs_from_15_to_110_mm_in_5_mm_steps_and_bad_steps_are_name
         max_diameter_m: 0.01,
         ..RangeOptions::default()
     };
-    assert!(bad.diameters().unwrap_err().to_string().contains("max_diameter_m"));
+    assert!(bad
+        .diameters()
+        .unwrap_err()
+        .to_string()
+        .contains("max_diameter_m"));
 }
 
 #[test]
@@ -117,7 +130,14 @@ fn every_sphere_from_26_to_90_mm_is_graspable_by_at_least_one_gesture() {
         .points
         .iter()
         .filter(|p| !p.graspable())
-        .map(|p| format!("{:.0} mm: best {} ({})", p.diameter_m * 1e3, p.best_gesture, p.best_status))
+        .map(|p| {
+            format!(
+                "{:.0} mm: best {} ({})",
+                p.diameter_m * 1e3,
+                p.best_gesture,
+                p.best_status
+            )
+        })
         .collect();
     assert!(failing.is_empty(), "not graspable: {failing:?}");
 }

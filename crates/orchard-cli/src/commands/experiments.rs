@@ -135,7 +135,8 @@ pub fn render(r: &ExperimentsReport, out: &std::path::Path) -> String {
         .iter()
         .map(|st| st.metrics.overshoot)
         .fold(0.0, f64::max);
-    s += &format!(
+    s +=
+        &format!(
         "  joint control: {} step responses, slowest rise {:.1} ms, largest overshoot {:.1} %{}\n",
         r.control.steps.len(),
         worst_rise * 1e3,
@@ -145,11 +146,7 @@ pub fn render(r: &ExperimentsReport, out: &std::path::Path) -> String {
             .as_ref()
             .map_or_else(String::new, |g| format!(", currents of {} on {}", g.gesture, g.object))
     );
-    s += &format!(
-        "  files in {}: {}\n",
-        out.display(),
-        r.files.join(", ")
-    );
+    s += &format!("  files in {}: {}\n", out.display(), r.files.join(", "));
     s
 }
 

@@ -132,11 +132,7 @@ pub fn render(md: &str, svgs: &[(String, String)]) -> String {
                     );
                 }
                 None => {
-                    let _ = writeln!(
-                        out,
-                        "<p><em>figure {} not drawn</em></p>",
-                        inline(title)
-                    );
+                    let _ = writeln!(out, "<p><em>figure {} not drawn</em></p>", inline(title));
                 }
             }
             i += 1;

@@ -51,7 +51,10 @@ pub fn render(r: &ExperimentsReport) -> String {
         r.kapandji.score,
         r.kapandji.tolerance * MM
     );
-    let _ = writeln!(w, "| level | target | pass | residual (mm) |\n|---|---|---|---|");
+    let _ = writeln!(
+        w,
+        "| level | target | pass | residual (mm) |\n|---|---|---|---|"
+    );
     for l in &r.kapandji.levels {
         let _ = writeln!(
             w,
@@ -178,8 +181,14 @@ pub fn render(r: &ExperimentsReport) -> String {
     let o = &t.observations;
     let _ = writeln!(w, "\nThe paper's observations, as the model finds them:\n");
     for (name, ob) in [
-        ("thumb_tip_largest_in_pinches", &o.thumb_tip_largest_in_pinches),
-        ("envelope_max_above_pinch_max", &o.envelope_max_above_pinch_max),
+        (
+            "thumb_tip_largest_in_pinches",
+            &o.thumb_tip_largest_in_pinches,
+        ),
+        (
+            "envelope_max_above_pinch_max",
+            &o.envelope_max_above_pinch_max,
+        ),
         (
             "envelope_total_above_pinch_total",
             &o.envelope_total_above_pinch_total,
@@ -191,7 +200,10 @@ pub fn render(r: &ExperimentsReport) -> String {
             ob.model, ob.paper, ob.detail
         );
     }
-    let _ = writeln!(w, "\nCan the measured forces hold the weight (docs/paper-notes.md erratum 9)?\n");
+    let _ = writeln!(
+        w,
+        "\nCan the measured forces hold the weight (docs/paper-notes.md erratum 9)?\n"
+    );
     for c in &t.weight_checks {
         let _ = writeln!(w, "- {}", c.detail);
     }

@@ -39,7 +39,12 @@ pub(crate) fn figures(
     dir: &Path,
 ) -> Result<Figures, RunError> {
     let fig_err = |e: orchard_figures::FigureError| RunError::Input(format!("figure: {e}"));
-    let paths = |stem: &str| (dir.join(format!("{stem}.svg")), dir.join(format!("{stem}.png")));
+    let paths = |stem: &str| {
+        (
+            dir.join(format!("{stem}.svg")),
+            dir.join(format!("{stem}.png")),
+        )
+    };
     let mut stems: Vec<String> = Vec::new();
 
     let (svg, png) = paths(WORKSPACE_STEM);
