@@ -140,7 +140,7 @@ pub fn control_experiment(
         .map(|r| StepSummary {
             actuator: r.actuator.clone(),
             step_rad: r.target_rad - r.start_rad,
-            metrics: r.metrics.clone(),
+            metrics: r.metrics,
             peak_current_a: r.current_a.iter().fold(0.0, |m, c| f64::max(m, c.abs())),
         })
         .collect();
