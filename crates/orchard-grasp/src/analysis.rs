@@ -140,6 +140,9 @@ pub struct AnalysisParts {
     pub min_friction: bool,
     /// The Ferrari-Canny quality (epsilons, volume).
     pub quality: bool,
+    /// The forces re-optimised for each load case (`reoptimised_upper_bound`); the held grip
+    /// of the load cases is always evaluated.
+    pub load_case_upper_bounds: bool,
 }
 
 impl AnalysisParts {
@@ -148,12 +151,15 @@ impl AnalysisParts {
         linearised_check: true,
         min_friction: true,
         quality: true,
+        load_case_upper_bounds: true,
     };
-    /// Closure and forces only.
+    /// Closure, the forces and the held grip of the load cases only (no re-optimised upper
+    /// bounds: one force solve per case fewer, the costliest part of a candidate's analysis).
     pub const FORCES_ONLY: AnalysisParts = AnalysisParts {
         linearised_check: false,
         min_friction: false,
         quality: false,
+        load_case_upper_bounds: false,
     };
 }
 
@@ -581,8 +587,10 @@ pub struct LoadCaseReport {
     /// The held grip under this case.
     pub held_grip: HeldGripResponse,
     /// Forces re-optimised for this case's wrench: an upper bound of what the grip can hold,
-    /// not what a position-servoed hand does.
-    pub reoptimised_upper_bound: GfoReport,
+    /// not what a position-servoed hand does (`None`: not evaluated,
+    /// [`AnalysisParts::load_case_upper_bounds`] off).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reoptimised_upper_bound: Option<GfoReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reoptimised_contact_limits: Option<ContactLimitReport>,
 }
@@ -593,8 +601,9 @@ pub struct LoadCaseSummary {
     pub cases: usize,
     /// Cases the held grip holds.
     pub held: usize,
-    /// Cases whose re-optimised upper bound is optimal.
-    pub upper_bound_feasible: usize,
+    /// Cases whose re-optimised upper bound is optimal (`None`: not evaluated).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub upper_bound_feasible: Option<usize>,
     /// Smallest held-grip cone margin over the cases, N.
     pub least_cone_margin: Option<f64>,
     /// Largest Hertz peak pressure of the held grip over the cases, Pa.
@@ -933,23 +942,32 @@ pub fn analyze_grasp(
             if let Some(p) = response.max_peak_pressure {
                 peak = Some(peak.map_or(p, |x| x.max(p)));
             }
-            let upper = solve_forces(problem, w, &gfo, &options.contact_limits)?;
-            if upper.report.status == GfoStatus::Optimal {
-                n_upper += 1;
-            }
+            let upper = if options.parts.load_case_upper_bounds {
+                let upper = solve_forces(problem, w, &gfo, &options.contact_limits)?;
+                if upper.report.status == GfoStatus::Optimal {
+                    n_upper += 1;
+                }
+                Some(upper)
+            } else {
+                None
+            };
+            let (upper_report, upper_limits) = match upper {
+                Some(u) => (Some(u.report), u.limits),
+                None => (None, None),
+            };
             load_cases.push(LoadCaseReport {
                 label: case.label.clone(),
                 acceleration: case.acceleration.into(),
                 external_wrench: w.into(),
                 held_grip: response,
-                reoptimised_upper_bound: upper.report,
-                reoptimised_contact_limits: upper.limits,
+                reoptimised_upper_bound: upper_report,
+                reoptimised_contact_limits: upper_limits,
             });
         }
         summary = Some(LoadCaseSummary {
             cases: load_cases.len(),
             held: n_held,
-            upper_bound_feasible: n_upper,
+            upper_bound_feasible: options.parts.load_case_upper_bounds.then_some(n_upper),
             least_cone_margin: least,
             max_peak_pressure: peak,
         });

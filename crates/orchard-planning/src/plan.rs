@@ -339,6 +339,134 @@ fn offset_pose(nominal: &Isometry3<f64>, o: &Vector6<f64>) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(t), rot * nominal.rotation)
 }
 
+impl<'a> Context<'a> {
+    /// Checks the input and precomputes everything the candidates share.
+    fn new(
+        model: &'a HandModel,
+        geometry: &'a GeometryModel,
+        target: &'a PlanTarget,
+        object: &'a Object,
+        options: &'a PlanOptions,
+    ) -> Result<Self, PlanningError> {
+        options.analysis.validate().map_err(PlanningError::Grasp)?;
+        let shape = object.shape().ok_or_else(|| {
+            PlanningError::invalid("object.shape", "an object to grasp needs a shape")
+        })?;
+        if object.mass().is_none() {
+            return Err(PlanningError::invalid(
+                "object.mass",
+                "an object to grasp needs a mass",
+            ));
+        }
+        let object_geometry = ObjectGeometry::new(shape)
+            .map_err(|e| PlanningError::invalid("object.shape", e.to_string()))?;
+        let lib = MaterialLibrary::builtin();
+        let defaults = lib.defaults()?;
+        let pad_name = options
+            .pad_material
+            .clone()
+            .unwrap_or_else(|| defaults.pad_material.clone());
+        let object_name = object
+            .material()
+            .map(str::to_string)
+            .unwrap_or_else(|| defaults.object_material.clone());
+        let pad_mat = lib.get(&pad_name)?;
+        let obj_mat = lib.get(&object_name)?;
+        let mu = lib.friction(&pad_name, &object_name)?;
+        let n_act = model.actuator_count();
+        if target.preshape.len() != n_act || target.synergy.len() != n_act {
+            return Err(PlanningError::invalid(
+                "target.preshape/synergy",
+                format!(
+                    "{} and {} entries for {n_act} actuators",
+                    target.preshape.len(),
+                    target.synergy.len()
+                ),
+            ));
+        }
+        let mut preshape_kin = KinematicsData::new(model);
+        forward_kinematics(
+            model,
+            &mut preshape_kin,
+            &model.joints_from_actuators(&target.preshape),
+        );
+        Ok(Context {
+            model,
+            geometry,
+            closing_model: ClosingModel::new(model)?,
+            object,
+            object_geometry,
+            target,
+            options,
+            pad: HertzBody {
+                surface: Surface::flat(),
+                elastic: pad_mat.elastic,
+            },
+            object_body: HertzBody {
+                surface: Surface::flat(),
+                elastic: obj_mat.elastic,
+            },
+            mu,
+            allowable: obj_mat.allowable_pressure,
+            rolling_factor: defaults.rolling_factor,
+            light: AnalysisOptions {
+                parts: AnalysisParts::FORCES_ONLY,
+                ..options.analysis
+            },
+            preshape_hand_from_link: preshape_kin.hand_from_link,
+        })
+    }
+}
+
+/// One candidate of [`plan_grasp`] evaluated on its own: the closing, contacts, checks and light
+/// analysis the search runs per placement (for benchmarks and for tests of the fast paths).
+#[doc(hidden)]
+pub struct CandidateEvaluator<'a> {
+    ctx: Context<'a>,
+}
+
+/// What [`CandidateEvaluator::evaluate`] found for one placement.
+#[doc(hidden)]
+#[derive(Clone, Debug, PartialEq)]
+pub struct CandidateOutcome {
+    pub status: PlanStatus,
+    /// The objective's value (`-inf` for a failing candidate).
+    pub score: f64,
+    pub closing: Closing,
+    pub contacts: Vec<TouchContact>,
+}
+
+impl<'a> CandidateEvaluator<'a> {
+    /// The evaluator of [`plan_grasp`] for these inputs (same errors).
+    pub fn new(
+        model: &'a HandModel,
+        geometry: &'a GeometryModel,
+        target: &'a PlanTarget,
+        object: &'a Object,
+        options: &'a PlanOptions,
+    ) -> Result<Self, PlanningError> {
+        Ok(Self {
+            ctx: Context::new(model, geometry, target, object, options)?,
+        })
+    }
+
+    /// Evaluates the object placed at `hand_from_object` (before the palm placement rule).
+    pub fn evaluate(&self, hand_from_object: &Isometry3<f64>) -> CandidateOutcome {
+        let e = evaluate(&self.ctx, hand_from_object, false);
+        CandidateOutcome {
+            status: e.status,
+            score: e.score,
+            closing: e.closing,
+            contacts: e.contacts,
+        }
+    }
+
+    /// The placement of the search's nominal candidate.
+    pub fn nominal(&self) -> Isometry3<f64> {
+        self.ctx.target.nominal_hand_from_object
+    }
+}
+
 /// Plans `target` on `object` with `model` (see the module docs).
 ///
 /// Errors: bad input (an object without shape or mass, unknown materials, a target of the
@@ -351,74 +479,8 @@ pub fn plan_grasp(
     options: &PlanOptions,
 ) -> Result<GraspPlan, PlanningError> {
     let start = Instant::now();
-    options.analysis.validate().map_err(PlanningError::Grasp)?;
-    let shape = object.shape().ok_or_else(|| {
-        PlanningError::invalid("object.shape", "an object to grasp needs a shape")
-    })?;
-    if object.mass().is_none() {
-        return Err(PlanningError::invalid(
-            "object.mass",
-            "an object to grasp needs a mass",
-        ));
-    }
-    let object_geometry = ObjectGeometry::new(shape)
-        .map_err(|e| PlanningError::invalid("object.shape", e.to_string()))?;
-    let lib = MaterialLibrary::builtin();
-    let defaults = lib.defaults()?;
-    let pad_name = options
-        .pad_material
-        .clone()
-        .unwrap_or_else(|| defaults.pad_material.clone());
-    let object_name = object
-        .material()
-        .map(str::to_string)
-        .unwrap_or_else(|| defaults.object_material.clone());
-    let pad_mat = lib.get(&pad_name)?;
-    let obj_mat = lib.get(&object_name)?;
-    let mu = lib.friction(&pad_name, &object_name)?;
-    let n_act = model.actuator_count();
-    if target.preshape.len() != n_act || target.synergy.len() != n_act {
-        return Err(PlanningError::invalid(
-            "target.preshape/synergy",
-            format!(
-                "{} and {} entries for {n_act} actuators",
-                target.preshape.len(),
-                target.synergy.len()
-            ),
-        ));
-    }
-    let mut preshape_kin = KinematicsData::new(model);
-    forward_kinematics(
-        model,
-        &mut preshape_kin,
-        &model.joints_from_actuators(&target.preshape),
-    );
-    let ctx = Context {
-        model,
-        geometry,
-        closing_model: ClosingModel::new(model)?,
-        object,
-        object_geometry,
-        target,
-        options,
-        pad: HertzBody {
-            surface: Surface::flat(),
-            elastic: pad_mat.elastic,
-        },
-        object_body: HertzBody {
-            surface: Surface::flat(),
-            elastic: obj_mat.elastic,
-        },
-        mu,
-        allowable: obj_mat.allowable_pressure,
-        rolling_factor: defaults.rolling_factor,
-        light: AnalysisOptions {
-            parts: AnalysisParts::FORCES_ONLY,
-            ..options.analysis
-        },
-        preshape_hand_from_link: preshape_kin.hand_from_link,
-    };
-    let symmetric = matches!(shape, Shape::Sphere { .. });
+    let ctx = Context::new(model, geometry, target, object, options)?;
+    let symmetric = matches!(ctx.object_geometry.shape(), Shape::Sphere { .. });
     let r = options.offset_range_m;
     let a = if symmetric {
         0.0

@@ -106,7 +106,9 @@ fn solved_cases(a: &orchard_grasp::GraspAnalysis) -> Vec<(String, Vector3<f64>, 
         out.push((
             c.label.clone(),
             Vector3::from(c.acceleration),
-            &c.reoptimised_upper_bound,
+            c.reoptimised_upper_bound
+                .as_ref()
+                .expect("the full analysis re-optimises every case"),
         ));
     }
     out
@@ -220,7 +222,7 @@ fn optimal_forces_balance_weight_and_dynamic_loads_and_load_the_joints_by_virtua
     }
     assert!(optimal >= 1);
     let s = a.load_case_summary.as_ref().unwrap();
-    assert_eq!(s.upper_bound_feasible + 1, optimal);
+    assert_eq!(s.upper_bound_feasible.map(|n| n + 1), Some(optimal));
     let static_forces = a
         .force_optimization
         .as_ref()
@@ -521,7 +523,7 @@ fn held_grip_through_the_dynamic_test_is_balanced_and_bounded_by_the_reoptimised
             r.verdict,
             r.least_cone_margin,
             r.peak_actuator_load_ratio,
-            case.reoptimised_upper_bound.status
+            case.reoptimised_upper_bound.as_ref().map(|u| &u.status)
         );
         assert!(
             !matches!(r.verdict, HoldVerdict::NotEvaluated { .. }),
@@ -542,7 +544,10 @@ fn held_grip_through_the_dynamic_test_is_balanced_and_bounded_by_the_reoptimised
             assert!((gl[k] + w[k]).abs() < 1e-9, "{} {k}", case.label);
         }
         if r.verdict == HoldVerdict::Holds {
-            let upper = case.reoptimised_upper_bound.forces.as_ref();
+            let upper = case
+                .reoptimised_upper_bound
+                .as_ref()
+                .and_then(|u| u.forces.as_ref());
             let total: f64 = r.contact_wrenches.iter().map(|w| w[2]).sum();
             assert!(upper.is_some(), "{}", case.label);
             assert!(upper.unwrap().total_normal_force <= total * (1.0 + 1e-6));

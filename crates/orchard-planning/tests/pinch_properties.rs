@@ -91,14 +91,14 @@ fn paper_small_citrus_three_finger_pinch_is_reached_and_held() {
             "{:>14}: held grip {}, re-optimised {:?}, actuator safety factor {:?}",
             c.label,
             c.held_grip.verdict,
-            c.reoptimised_upper_bound.status,
+            c.reoptimised_upper_bound.as_ref().map(|u| &u.status),
             c.reoptimised_upper_bound
-                .forces
                 .as_ref()
+                .and_then(|u| u.forces.as_ref())
                 .and_then(|f| f.actuator_safety_factor)
         );
     }
     // Every case is within friction and the motor limits when the grip is re-planned for it.
     let s = an.load_case_summary.as_ref().unwrap();
-    assert_eq!(s.upper_bound_feasible, s.cases);
+    assert_eq!(s.upper_bound_feasible, Some(s.cases));
 }

@@ -339,14 +339,18 @@ pub fn render_load_cases(a: &GraspAnalysis) -> String {
     ]);
     let o = |x: Option<f64>, d| x.map_or_else(|| "-".to_string(), |v| fmt(v, d));
     for c in &a.load_cases {
-        let r = &c.reoptimised_upper_bound;
+        let r = c.reoptimised_upper_bound.as_ref();
         t.row([
             c.label.clone(),
             c.held_grip.verdict.to_string(),
             o(c.held_grip.least_cone_margin, 4),
             o(c.held_grip.peak_actuator_load_ratio, 3),
-            status_text(&r.status),
-            o(r.forces.as_ref().map(|f| f.total_normal_force), 2),
+            r.map_or_else(|| "not evaluated".to_string(), |r| status_text(&r.status)),
+            o(
+                r.and_then(|r| r.forces.as_ref())
+                    .map(|f| f.total_normal_force),
+                2,
+            ),
         ]);
     }
     s.push_str(&t.render());
@@ -355,7 +359,8 @@ pub fn render_load_cases(a: &GraspAnalysis) -> String {
             "held through {} of {} load cases (re-optimised upper bound: {} feasible); max peak pressure {} MPa\n",
             sum.held,
             sum.cases,
-            sum.upper_bound_feasible,
+            sum.upper_bound_feasible
+                .map_or_else(|| "not evaluated".to_string(), |n| n.to_string()),
             sum.max_peak_pressure
                 .map_or_else(|| "-".into(), |p| fmt(p * MPA_PER_PA, 3))
         ));

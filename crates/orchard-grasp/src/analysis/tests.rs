@@ -327,7 +327,7 @@ fn held_grip_balances_each_case_and_bounds_the_reoptimised_grip() {
             HoldVerdict::Holds => {
                 holds += 1;
                 assert!(least > 0.0);
-                let upper = &case.reoptimised_upper_bound;
+                let upper = case.reoptimised_upper_bound.as_ref().unwrap();
                 assert_eq!(upper.status, GfoStatus::Optimal, "{}", case.label);
                 let total: f64 = r.contact_wrenches.iter().map(|w| w[2]).sum();
                 let bound = upper.forces.as_ref().unwrap().total_normal_force;
@@ -366,4 +366,41 @@ fn held_grip_without_hertz_data_is_not_evaluated_with_the_reason() {
         }
     }
     assert_eq!(a.load_case_summary.unwrap().held, 0);
+}
+
+/// The candidates' light analysis leaves out the re-optimised upper bounds and nothing else:
+/// closure, the forces under the weight and every held-grip response are those of the full
+/// analysis, bit for bit.
+#[test]
+fn forces_only_parts_keep_the_held_grip_and_drop_only_the_upper_bounds() {
+    let p = with_cases(pinch_with_twist(), 1.8);
+    let full = analyze_grasp(&p, &AnalysisOptions::default()).unwrap();
+    let light = analyze_grasp(
+        &p,
+        &AnalysisOptions {
+            parts: AnalysisParts::FORCES_ONLY,
+            ..AnalysisOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(light.force_closure, full.force_closure);
+    assert_eq!(light.contact_forces, full.contact_forces);
+    assert_eq!(light.held_grip, full.held_grip);
+    assert_eq!(light.load_cases.len(), full.load_cases.len());
+    for (l, f) in light.load_cases.iter().zip(&full.load_cases) {
+        assert_eq!(l.held_grip, f.held_grip, "{}", l.label);
+        assert!(l.reoptimised_upper_bound.is_none(), "{}", l.label);
+        assert!(f.reoptimised_upper_bound.is_some(), "{}", f.label);
+    }
+    let (ls, fs) = (
+        light.load_case_summary.unwrap(),
+        full.load_case_summary.unwrap(),
+    );
+    assert_eq!(ls.upper_bound_feasible, None);
+    assert!(fs.upper_bound_feasible.is_some());
+    assert_eq!(
+        (ls.held, ls.least_cone_margin, ls.max_peak_pressure),
+        (fs.held, fs.least_cone_margin, fs.max_peak_pressure)
+    );
+    assert!(light.quality.is_none() && light.closure_linearised.is_none());
 }
