@@ -13,9 +13,13 @@
 //! 3. With [`ContactLimits::HertzAtNormalForce`]: the torsion and rolling limits of soft and
 //!    patch contacts follow their own normal force. The forces are solved, each such
 //!    contact's Hertz patch is recomputed at its force (`e_n`, and `a` for patches), and the
-//!    forces are solved again, until the normal forces settle (largest change below
-//!    `tolerance` times the total normal force) or `max_iterations` solves; the
-//!    [`ContactLimitReport`] says which and how many. A contact carrying less than
+//!    forces are solved again, until the normal forces settle (the largest difference between
+//!    a contact's force and the force its patch was evaluated at below `tolerance` times the
+//!    total normal force) or `max_iterations` solves; the [`ContactLimitReport`] says which and
+//!    how many. The next patch force is the last force (a plain fixed-point step) or, once two
+//!    followed solves are known and the last such step reduced the difference, a secant
+//!    estimate of the fixed point in log force (fewer solves: a twisted pinch's torsion limit
+//!    makes the plain step converge by only a factor 3 per solve). A contact carrying less than
 //!    [`FORCE_FLOOR_FRACTION`] of the total normal force gets its patch at that floor (a
 //!    patch at zero force has no size; its limits are zero anyway since they scale with
 //!    `f_n`).
@@ -79,7 +83,8 @@ pub enum ContactLimits {
     HertzAtNormalForce {
         /// Most force solves (>= 1).
         max_iterations: usize,
-        /// Settled when the largest normal-force change is below `tolerance` times the total
+        /// Settled when the largest difference between a following contact's normal force
+        /// and the force its patch was evaluated at is below `tolerance` times the total
         /// normal force (in (0, 1)).
         tolerance: f64,
     },
@@ -406,7 +411,10 @@ fn solve_forces(
     };
     let mut models: Vec<ContactModel> = problem.contacts().iter().map(|c| c.model).collect();
     let mut evaluated_at: Vec<Option<f64>> = vec![None; models.len()];
-    let mut previous: Option<Vec<f64>> = None;
+    // The last solve whose patches followed a force: (forces evaluated at, forces found), for
+    // the secant step; and the previous residual, to fall back to plain steps.
+    let mut last_pair: Option<(Vec<f64>, Vec<f64>)> = None;
+    let mut last_residual = f64::INFINITY;
     let mut iterations = 0;
     loop {
         let contacts = problem.with_models(&models);
@@ -442,14 +450,16 @@ fn solve_forces(
         if indices.is_empty() {
             return done(ContactLimitStatus::Settled, report, contacts);
         }
-        let change = previous.as_ref().map(|p| {
-            p.iter()
-                .zip(&forces)
-                .map(|(a, b)| (a - b).abs())
+        // The fixed-point residual: how far each following contact's force is from the force
+        // its patch was evaluated at (none on the first solve, with the models as given).
+        let residual = indices.iter().all(|&i| evaluated_at[i].is_some()).then(|| {
+            indices
+                .iter()
+                .map(|&i| (forces[i] - evaluated_at[i].unwrap_or(0.0)).abs())
                 .fold(0.0, f64::max)
                 / total.max(f64::MIN_POSITIVE)
         });
-        if let Some(c) = change {
+        if let Some(c) = residual {
             if c <= tolerance {
                 return done(ContactLimitStatus::Settled, report, contacts);
             }
@@ -470,14 +480,61 @@ fn solve_forces(
             );
         }
         let floor = FORCE_FLOOR_FRACTION * total.max(f64::MIN_POSITIVE);
-        for &i in &indices {
+        // Plain step (each patch at its last force), or a secant step on the fixed point once
+        // two followed solves are known and the last secant step did not make things worse.
+        let use_secant = residual.is_some_and(|c| c < last_residual);
+        let current: Option<(Vec<f64>, Vec<f64>)> = residual.map(|_| {
+            let at = indices
+                .iter()
+                .map(|&i| evaluated_at[i].unwrap_or(floor))
+                .collect();
+            let found = indices.iter().map(|&i| forces[i]).collect();
+            (at, found)
+        });
+        for (k, &i) in indices.iter().enumerate() {
+            let plain = forces[i].max(floor);
+            let f = match (&last_pair, &current) {
+                (Some((e0, f0)), Some((e1, f1))) if use_secant => {
+                    secant_fixed_point(e0[k], f0[k], e1[k], f1[k], floor).unwrap_or(plain)
+                }
+                _ => plain,
+            };
             let pair = follow[i].as_ref().expect("following contacts have a pair");
-            let f = forces[i].max(floor);
             models[i] = model_at(&problem.contacts()[i].model, pair, f)?;
             evaluated_at[i] = Some(f);
         }
-        previous = Some(forces);
+        if let Some(c) = residual {
+            last_residual = c;
+        }
+        if current.is_some() {
+            last_pair = current;
+        }
     }
+}
+
+/// The secant estimate of the fixed point `e = F(e)` of one contact's force from two solves
+/// (patch at `e0` gave `f0`, at `e1` gave `f1`), in log space (the patch limits are powers of
+/// the force, so `ln F` is nearly linear in `ln e`), limited to a factor 10 from `f1`. `None`
+/// when the slope is undefined, not below 0.9, or a force is at the floor.
+fn secant_fixed_point(e0: f64, f0: f64, e1: f64, f1: f64, floor: f64) -> Option<f64> {
+    if [e0, f0, e1, f1]
+        .iter()
+        .any(|&x| !(x > floor && x.is_finite()))
+    {
+        return None;
+    }
+    let (x0, y0, x1, y1) = (e0.ln(), f0.ln(), e1.ln(), f1.ln());
+    let dx = x1 - x0;
+    if dx.abs() < 1e-12 {
+        return None;
+    }
+    let slope = (y1 - y0) / dx;
+    if !(slope.is_finite() && slope < 0.9) {
+        return None;
+    }
+    let x = x1 + (y1 - x1) / (1.0 - slope);
+    let limit = std::f64::consts::LN_10;
+    Some(x.clamp(y1 - limit, y1 + limit).exp())
 }
 
 fn named_forces(problem: &GraspProblem, forces: &[ContactForce]) -> Vec<NamedContactForce> {
