@@ -19,11 +19,12 @@
 //! `lever_k(L) = |o_L - o_k| + reach(L)` (`o_k` the origin of the child link of DOF `k`, which
 //! lies on its axis, `o_L` the origin of `L`, `reach(L)` the largest distance of `L`'s geometry
 //! from `o_L`); prismatic DOFs add `|dq_k/dt|`. So `h_L = (d_L - touch_tolerance / 2) / v_L`
-//! cannot make `L` pass through the object. To avoid crawling when a link slides along the
-//! object, the step may also grow geometrically from the last accepted one; any step is capped
-//! so that no point moves more than `max_displacement` (no tunnelling through thin objects),
-//! and a step that ends with a penetration deeper than `penetration_tolerance` is halved until
-//! it does not.
+//! cannot make `L` pass through the object, however long it is (far from the object a few
+//! steps cover the whole approach). To avoid crawling when a link slides along the object, the
+//! step may also grow geometrically from the last accepted one; such a grown step is capped so
+//! that no point moves more than `max_displacement` (no tunnelling through thin objects), and a
+//! step that ends with a penetration deeper than `penetration_tolerance` is halved until it
+//! does not.
 //!
 //! The object is seen only through a [`ProximityOracle`]: signed distances of the hand's
 //! geometry objects, each fixed to one link, to the grasped object.
@@ -385,7 +386,9 @@ pub fn close_hand(
         for &a in &active {
             h_lim = h_lim.min((closing_model.bounds.limits[a].upper - u[a]) / synergy[a]);
         }
-        let mut h = h_cons.max(2.0 * last_h).min(h_disp).min(h_lim);
+        // The conservative step cannot pass through the object whatever its length; only the
+        // growth beyond it is capped by the displacement bound.
+        let mut h = h_cons.max((2.0 * last_h).min(h_disp)).min(h_lim);
         if !h.is_finite() || h <= 0.0 {
             h = h_lim.min(h_disp);
         }

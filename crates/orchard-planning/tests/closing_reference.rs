@@ -1,0 +1,169 @@
+//! The closing's stepping (conservative advancement with growing steps and halving) against a
+//! brute-force reference written here: every actuator advanced by one tiny fixed step at a
+//! time, each stopped at the first configuration where a link it moves is within the touch
+//! tolerance, or at its limit. The reference needs no speed bound and no step control, so it
+//! checks that the fast path loses no contact and stops where the rule says, on the real
+//! geometry of the orchard hand and the gestures of the Table 2 groups.
+
+use nalgebra::Vector3;
+use orchard_geometry::{GeometryModel, ObjectGeometry};
+use orchard_kinematics::{forward_kinematics, KinematicsData};
+use orchard_model::builtin::orchard_hand;
+use orchard_model::{ActuatorVector, HandModel};
+use orchard_object::builtin_object;
+use orchard_planning::closing::{
+    close_hand, ActuatorStop, ClosingModel, ClosingOptions, ClosingStatus, ProximityOracle,
+};
+use orchard_planning::gesture::GestureLibrary;
+use orchard_planning::gesture_plan::plan_target;
+use orchard_planning::hand_object::GeometryOracle;
+
+/// Largest motion of any hand point per reference step, m (the touch tolerance: a link first
+/// found within it was more than it away one step before, so it does not penetrate).
+const REFERENCE_STEP_M: f64 = 1e-4;
+/// A bound on the distance of any hand point from any joint axis of the orchard hand, m.
+const HAND_SPAN_M: f64 = 0.25;
+
+#[derive(Debug, PartialEq, Clone, Copy)]
+enum Kind {
+    Held,
+    Touch,
+    Limit,
+    Moving,
+}
+
+fn kind(s: &ActuatorStop) -> Kind {
+    match s {
+        ActuatorStop::Held => Kind::Held,
+        ActuatorStop::Touch { .. } => Kind::Touch,
+        ActuatorStop::Limit => Kind::Limit,
+        ActuatorStop::Moving => Kind::Moving,
+    }
+}
+
+/// The fixed-step reference closing: final actuator positions and stop kinds.
+fn reference_closing(
+    model: &HandModel,
+    closing_model: &ClosingModel,
+    oracle: &mut dyn ProximityOracle,
+    preshape: &ActuatorVector,
+    synergy: &ActuatorVector,
+    options: &ClosingOptions,
+) -> (ActuatorVector, Vec<Kind>) {
+    let n_act = model.actuator_count();
+    let limits = &closing_model.bounds().limits;
+    let fastest = synergy.as_slice().iter().copied().fold(0.0, f64::max);
+    let dt = REFERENCE_STEP_M / (HAND_SPAN_M * fastest.max(1e-12));
+    let mut u = preshape.clone();
+    let mut stops: Vec<Option<Kind>> = (0..n_act)
+        .map(|a| (synergy[a] == 0.0).then_some(Kind::Held))
+        .collect();
+    let mut data = KinematicsData::new(model);
+    for _ in 0..200_000 {
+        forward_kinematics(model, &mut data, &model.joints_from_actuators(&u));
+        oracle.update(&data.hand_from_link);
+        let d: Vec<f64> = (0..oracle.len()).map(|i| oracle.distance(i)).collect();
+        for a in 0..n_act {
+            if stops[a].is_some() {
+                continue;
+            }
+            let touches = (0..oracle.len())
+                .any(|i| d[i] <= options.touch_tolerance && closing_model.moves(a, oracle.link(i)));
+            if touches {
+                stops[a] = Some(Kind::Touch);
+            } else if u[a] >= limits[a].upper - 1e-12 {
+                stops[a] = Some(Kind::Limit);
+            }
+        }
+        if stops.iter().all(Option::is_some) {
+            break;
+        }
+        for a in 0..n_act {
+            if stops[a].is_none() {
+                u[a] = (u[a] + dt * synergy[a]).min(limits[a].upper);
+            }
+        }
+    }
+    let kinds = stops
+        .into_iter()
+        .map(|s| s.unwrap_or(Kind::Moving))
+        .collect();
+    (u, kinds)
+}
+
+#[test]
+fn closing_each_table2_gesture_stops_where_a_fixed_fine_step_reference_stops() {
+    let model = orchard_hand();
+    let geometry = GeometryModel::from_hand(&model).unwrap();
+    let closing_model = ClosingModel::new(&model).unwrap();
+    let library = GestureLibrary::builtin();
+    let options = ClosingOptions::default();
+    let mut compared = 0;
+    for row in library.table2() {
+        let object = builtin_object(&row.object).unwrap();
+        let resolved = library
+            .gesture(&row.gesture)
+            .unwrap()
+            .validate_for(&model)
+            .unwrap();
+        let target = plan_target(&resolved, &object).unwrap();
+        let object_geometry = ObjectGeometry::new(object.shape().unwrap()).unwrap();
+        // The nominal placement, and for a pinch and an enveloping grasp an offset of the
+        // search's size.
+        let mut offsets = vec![Vector3::zeros()];
+        if ["a", "e"].contains(&row.group.as_str()) {
+            offsets.push(Vector3::new(-0.003, 0.004, -0.004));
+        }
+        for offset in offsets {
+            let mut pose = target.nominal_hand_from_object;
+            pose.translation.vector += offset;
+            let label = format!("group {} at {offset:?}", row.group);
+            let mut oracle = GeometryOracle::new(&geometry, &object_geometry, pose);
+            let mut kin = KinematicsData::new(&model);
+            let fast = close_hand(
+                &model,
+                &closing_model,
+                &mut kin,
+                &mut oracle,
+                &target.preshape,
+                &target.synergy,
+                &options,
+            )
+            .unwrap();
+            if fast.status != ClosingStatus::Closed {
+                // A preshape inside the object: the reference has nothing to compare.
+                assert!(
+                    matches!(fast.status, ClosingStatus::PreshapePenetrates { .. }),
+                    "{label}: {:?}",
+                    fast.status
+                );
+                continue;
+            }
+            let mut oracle = GeometryOracle::new(&geometry, &object_geometry, pose);
+            let (u_ref, kinds_ref) = reference_closing(
+                &model,
+                &closing_model,
+                &mut oracle,
+                &target.preshape,
+                &target.synergy,
+                &options,
+            );
+            let kinds_fast: Vec<Kind> = fast.stops.iter().map(kind).collect();
+            assert_eq!(kinds_fast, kinds_ref, "{label}");
+            for a in 0..model.actuator_count() {
+                // Both stop inside the touch band of 0.1 mm, the reference within one 0.1 mm
+                // step: 0.25 mm of travel at a lever of at least 10 mm.
+                let du = (fast.actuator_positions[a] - u_ref[a]).abs();
+                assert!(du <= 0.025, "{label}: actuator {a} differs by {du}");
+            }
+            // And nothing penetrates deeper than the tolerance.
+            let deepest = fast.distances.iter().copied().fold(f64::INFINITY, f64::min);
+            assert!(
+                deepest >= -options.penetration_tolerance - 1e-12,
+                "{label}: {deepest}"
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared >= 9, "{compared} closings compared");
+}
