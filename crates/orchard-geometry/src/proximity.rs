@@ -155,6 +155,9 @@ fn shape_proximity(
                 }
             }
         }
+        Shape::Compound(parts) if parts.iter().all(|(_, p)| bounding_radius(p).is_some()) => {
+            compound_of_primitives(hand, parts, hand_from_shape)
+        }
         Shape::Compound(parts) => {
             let mut best: Option<Proximity> = None;
             for (frame_from_part, part) in parts {
@@ -179,6 +182,116 @@ fn shape_proximity(
             })
         }
     }
+}
+
+/// The radius of a ball about the shape frame's origin holding a primitive shape (`None` for
+/// meshes and compounds).
+fn bounding_radius(shape: &Shape) -> Option<f64> {
+    match shape {
+        Shape::Sphere { radius } => Some(*radius),
+        Shape::Capsule {
+            radius,
+            half_length,
+        } => Some(radius + half_length),
+        Shape::Box { half_extents } => Some(half_extents.norm()),
+        Shape::Cylinder {
+            radius,
+            half_length,
+        } => Some(radius.hypot(*half_length)),
+        Shape::Ellipsoid { semi_axes } => Some(semi_axes.max()),
+        Shape::Mesh(_) | Shape::Compound(_) => None,
+    }
+}
+
+/// A lower bound of the signed distance between `hand` and a ball (centre `c`, radius `r`, H)
+/// holding an object part.
+fn lower_bound(hand: &Solid, c: &Point3<f64>, r: f64) -> f64 {
+    match hand {
+        Solid::Core { a, b, radius } => {
+            let ab = b - a;
+            let len2 = ab.norm_squared();
+            let t = if len2 > 0.0 {
+                ((c - a).dot(&ab) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (c - (a + ab * t)).norm() - radius - r
+        }
+        Solid::Convex { pose, convex } => {
+            let reach = match *convex {
+                Convex::Box(h) => h.norm(),
+                Convex::Cylinder(radius, half_length) => radius.hypot(half_length),
+                Convex::Ellipsoid(e) => e.max(),
+            };
+            (c - Point3::from(pose.translation.vector)).norm() - reach - r
+        }
+    }
+}
+
+/// The least proximity over a compound's primitive parts, with a bounding-ball broad phase:
+/// parts are tried nearest bound first and a part whose bound exceeds the best distance so far
+/// is skipped (it cannot be nearer). The result is the one of the plain loop over the parts
+/// (least distance, the first part in order among equal ones).
+fn compound_of_primitives(
+    hand: &Solid,
+    parts: &[(Isometry3<f64>, Shape)],
+    hand_from_shape: &Isometry3<f64>,
+) -> Proximity {
+    const MAX_PARTS: usize = 32;
+    if parts.is_empty() || parts.len() > MAX_PARTS {
+        let mut best: Option<Proximity> = None;
+        for (frame_from_part, part) in parts {
+            let p = shape_proximity(
+                hand,
+                part,
+                &(hand_from_shape * frame_from_part),
+                None,
+                &mut 0,
+            );
+            if best.is_none_or(|b| p.distance < b.distance) {
+                best = Some(p);
+            }
+        }
+        return best.unwrap_or_else(|| {
+            Proximity::new(
+                f64::INFINITY,
+                Point3::from(hand_from_shape.translation.vector),
+                Vector3::x(),
+            )
+        });
+    }
+    let mut bounds = [(0.0f64, 0usize); MAX_PARTS];
+    for (k, (frame_from_part, part)) in parts.iter().enumerate() {
+        let c = hand_from_shape * Point3::from(frame_from_part.translation.vector);
+        let r = bounding_radius(part).unwrap_or(f64::INFINITY);
+        bounds[k] = (lower_bound(hand, &c, r), k);
+    }
+    let bounds = &mut bounds[..parts.len()];
+    bounds.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    let mut best: Option<(Proximity, usize)> = None;
+    for &(lb, k) in bounds.iter() {
+        if let Some((b, _)) = &best {
+            if lb > b.distance {
+                break;
+            }
+        }
+        let (frame_from_part, part) = &parts[k];
+        let p = shape_proximity(
+            hand,
+            part,
+            &(hand_from_shape * frame_from_part),
+            None,
+            &mut 0,
+        );
+        let nearer = match &best {
+            None => true,
+            Some((b, j)) => p.distance < b.distance || (p.distance == b.distance && k < *j),
+        };
+        if nearer {
+            best = Some((p, k));
+        }
+    }
+    best.expect("a non-empty compound").0
 }
 
 /// Proximity of hand object `index` to an object `shape` placed at `hand_from_object` (H), for
