@@ -62,7 +62,8 @@ pub struct ClosingOptions {
     pub touch_tolerance: f64,
     /// Largest admissible penetration, m (issue 8: 0.1 mm).
     pub penetration_tolerance: f64,
-    /// Largest motion of any point of the hand in one step, m.
+    /// Largest motion of any point of the hand in one step grown beyond the conservative one,
+    /// m (a conservative step, which cannot reach the object, is not capped).
     pub max_displacement: f64,
     /// Most steps before the closing gives up (status [`ClosingStatus::StepLimit`]).
     pub max_steps: usize,

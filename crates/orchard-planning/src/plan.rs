@@ -26,8 +26,11 @@
 //!    stable one, and failures rank among themselves by how far they got (the order above).
 //!
 //! Candidates are scored with a light analysis (force closure, the forces under the weight and
-//! the load cases); the chosen one is analysed again in full (quality, minimum friction, the
-//! linearised cross-check) for the report.
+//! the held grip through the load cases: `AnalysisParts::FORCES_ONLY`, which leaves out the
+//! forces re-optimised per case, unused by the score); the chosen one is analysed again in full
+//! (quality, minimum friction, the linearised cross-check, the re-optimised upper bounds) for
+//! the report. [`CandidateEvaluator`] runs one candidate alone (benchmarks:
+//! `benches/synthesis.rs`).
 //!
 //! Frames and units: SI; `_h` fields are in the hand frame H. The object frame O is the
 //! object's own; the grasp problem handed to the analysis is in O.
