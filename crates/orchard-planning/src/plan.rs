@@ -31,8 +31,11 @@
 //!    stable one, and failures rank among themselves by how far they got (the order above).
 //!
 //! Candidates are scored with a light analysis (force closure, the forces under the weight and
-//! the load cases); the chosen one is analysed again in full (quality, minimum friction, the
-//! linearised cross-check) for the report.
+//! the held grip through the load cases: `AnalysisParts::FORCES_ONLY`, which leaves out the
+//! forces re-optimised per case, unused by the score); the chosen one is analysed again in full
+//! (quality, minimum friction, the linearised cross-check, the re-optimised upper bounds) for
+//! the report. [`CandidateEvaluator`] runs one candidate alone (benchmarks:
+//! `benches/synthesis.rs`).
 //!
 //! Frames and units: SI; `_h` fields are in the hand frame H. The object frame O is the
 //! object's own; the grasp problem handed to the analysis is in O.
@@ -351,10 +354,55 @@ fn offset_pose(nominal: &Isometry3<f64>, o: &Vector6<f64>) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(t), rot * nominal.rotation)
 }
 
-/// Plans `target` on `object` with `model` (see the module docs).
-///
-/// Errors: bad input (an object without shape or mass, unknown materials, a target of the
-/// wrong size, invalid options). Every outcome of the planning itself is a status.
+/// One candidate of [`plan_grasp`] evaluated on its own: the closing, contacts, checks and light
+/// analysis the search runs per placement (for benchmarks and for tests of the fast paths).
+#[doc(hidden)]
+pub struct CandidateEvaluator<'a> {
+    ctx: Context<'a>,
+}
+
+/// What [`CandidateEvaluator::evaluate`] found for one placement.
+#[doc(hidden)]
+#[derive(Clone, Debug, PartialEq)]
+pub struct CandidateOutcome {
+    pub status: PlanStatus,
+    /// The objective's value (`-inf` for a failing candidate).
+    pub score: f64,
+    pub closing: Closing,
+    pub contacts: Vec<TouchContact>,
+}
+
+impl<'a> CandidateEvaluator<'a> {
+    /// The evaluator of [`plan_grasp`] for these inputs (same errors).
+    pub fn new(
+        model: &'a HandModel,
+        geometry: &'a GeometryModel,
+        target: &'a PlanTarget,
+        object: &'a Object,
+        options: &'a PlanOptions,
+    ) -> Result<Self, PlanningError> {
+        Ok(Self {
+            ctx: context(model, geometry, target, object, options)?,
+        })
+    }
+
+    /// Evaluates the object placed at `hand_from_object` (before the palm placement rule).
+    pub fn evaluate(&self, hand_from_object: &Isometry3<f64>) -> CandidateOutcome {
+        let e = evaluate(&self.ctx, hand_from_object, false);
+        CandidateOutcome {
+            status: e.status,
+            score: e.score,
+            closing: e.closing,
+            contacts: e.contacts,
+        }
+    }
+
+    /// The placement of the search's nominal candidate.
+    pub fn nominal(&self) -> Isometry3<f64> {
+        self.ctx.target.nominal_hand_from_object
+    }
+}
+
 /// The fixed part of an evaluation (materials, Hertz bodies, closing model), checked.
 fn context<'a>(
     model: &'a HandModel,
@@ -434,6 +482,10 @@ fn context<'a>(
     })
 }
 
+/// Plans `target` on `object` with `model` (see the module docs).
+///
+/// Errors: bad input (an object without shape or mass, unknown materials, a target of the
+/// wrong size, invalid options). Every outcome of the planning itself is a status.
 pub fn plan_grasp(
     model: &HandModel,
     geometry: &GeometryModel,
