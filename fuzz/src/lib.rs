@@ -85,3 +85,26 @@ pub fn check_poses(data: &KinematicsData) {
         );
     }
 }
+
+/// The first `NaN` or `inf` token of a `Debug` rendering (not part of a word such as
+/// `epsilon_linf` or `Infeasible`), with some context: a non-finite float in a report.
+pub fn non_finite_token(debug: &str) -> Option<String> {
+    let bytes = debug.as_bytes();
+    for token in ["NaN", "inf"] {
+        let mut from = 0;
+        while let Some(k) = debug[from..].find(token) {
+            let at = from + k;
+            let word = |i: Option<usize>| {
+                i.and_then(|i| bytes.get(i))
+                    .is_some_and(|&b| b.is_ascii_alphanumeric() || b == b'_')
+            };
+            if !word(at.checked_sub(1)) && !word(Some(at + token.len())) {
+                let lo = debug.floor_char_boundary(at.saturating_sub(80));
+                let hi = debug.ceil_char_boundary((at + 10).min(debug.len()));
+                return Some(debug[lo..hi].to_string());
+            }
+            from = at + token.len();
+        }
+    }
+    None
+}

@@ -73,10 +73,6 @@ use crate::material::{ElasticConstants, Material};
 /// factor: a soft or patch contact given by its patch radius gets `e_n = 3 pi a / 16`.
 pub const TORSION_LENGTH_PER_RADIUS: f64 = 3.0 * PI / 16.0;
 
-/// Millimetres per metre, megapascals per pascal: unit conversions for [`HertzPatchMm`].
-const MM_PER_M: f64 = 1.0e3;
-const MPA_PER_PA: f64 = 1.0e-6;
-
 /// Invalid Hertz input; names the field.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum HertzError {
@@ -493,40 +489,6 @@ impl HertzPatch {
             .allowable_pressure
             .and_then(|p| self.bruise_check(p).ok())
     }
-
-    /// The same patch in the paper's display units (mm, MPa).
-    pub fn in_paper_units(&self) -> HertzPatchMm {
-        HertzPatchMm {
-            force_n: self.force_n,
-            d_mm: self.indentation_m * MM_PER_M,
-            a_mm: self.contact_radius_m * MM_PER_M,
-            a_x_mm: self.semi_axis_x_m * MM_PER_M,
-            a_y_mm: self.semi_axis_y_m * MM_PER_M,
-            r_mm: self.effective_radius_m * MM_PER_M,
-            e_star_mpa: self.e_star_pa * MPA_PER_PA,
-            p0_mpa: self.peak_pressure_pa * MPA_PER_PA,
-            p_mean_mpa: self.mean_pressure_pa * MPA_PER_PA,
-            k_n_n_per_mm: self.normal_stiffness_n_per_m / MM_PER_M,
-            k_t_n_per_mm: self.tangential_stiffness_n_per_m / MM_PER_M,
-        }
-    }
-}
-
-/// A [`HertzPatch`] in display units (mm, MPa), for printing.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct HertzPatchMm {
-    pub force_n: f64,
-    pub d_mm: f64,
-    /// Contact radius (equivalent radius for an ellipse).
-    pub a_mm: f64,
-    pub a_x_mm: f64,
-    pub a_y_mm: f64,
-    pub r_mm: f64,
-    pub e_star_mpa: f64,
-    pub p0_mpa: f64,
-    pub p_mean_mpa: f64,
-    pub k_n_n_per_mm: f64,
-    pub k_t_n_per_mm: f64,
 }
 
 /// Peak pressure against an allowable (bruise) pressure.

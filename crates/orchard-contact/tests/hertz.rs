@@ -188,12 +188,6 @@ fn same_numbers_in_si_and_n_mm_mpa() {
             si.rolling_stiffness_x_nm_per_rad * 1e3
         ) < 1e-12
     );
-    // And the display view of the SI patch equals the mm computation.
-    let view = si.in_paper_units();
-    assert!(rel(view.a_mm, mm.contact_radius_m) < 1e-12);
-    assert!(rel(view.p0_mpa, mm.peak_pressure_pa) < 1e-12);
-    assert!(rel(view.d_mm, mm.indentation_m) < 1e-12);
-    assert!(rel(view.k_n_n_per_mm, mm.normal_stiffness_n_per_m) < 1e-12);
 }
 
 #[test]

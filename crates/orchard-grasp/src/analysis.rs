@@ -53,7 +53,9 @@ use crate::force_optimization::{
     GraspLoadCase,
 };
 use crate::problem::GraspProblem;
-use crate::quality::{grasp_quality, QualityError, QualityOptions, QualityReport};
+use crate::quality::{
+    grasp_quality, primitive_wrenches, NotComputed, QualityError, QualityOptions, QualityReport,
+};
 use crate::stiffness::{disturbance_response, grasp_stiffness, GraspStiffness, ResponseStatus};
 use crate::{GraspError, GraspMatrix, DEFAULT_EDGES};
 
@@ -647,8 +649,12 @@ pub struct GraspAnalysis {
     pub closure_linearised: Option<ForceClosureReport>,
     /// The minimum friction search (`null` when not asked for).
     pub min_friction_report: Option<MinFrictionReport>,
-    /// Ferrari-Canny quality (torques divided by the object's `length_scale`); `null` when the
-    /// hull failed (see `notes`).
+    /// Whether the quality below was computed, and why not.
+    pub quality_outcome: QualityOutcome,
+    /// Ferrari-Canny quality (torques divided by the object's `length_scale`); `null` when not
+    /// requested or not computed (`quality_outcome` says why). Within it, a figure that could
+    /// not be computed (e.g. the volume of a hull beyond its facet cap) is `null` with its own
+    /// reason (`volume_not_computed`, `linf_not_computed`).
     pub quality: Option<QualityReport>,
     pub force_optimization: Option<GfoReport>,
     /// With [`ContactLimits::HertzAtNormalForce`]: the fixed point of the main solve.
@@ -665,6 +671,30 @@ pub struct GraspAnalysis {
     pub warnings: Vec<String>,
     /// Why a field above is `null` although it was asked for.
     pub notes: Vec<String>,
+}
+
+/// Whether [`GraspAnalysis::quality`] was computed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum QualityOutcome {
+    /// Computed (some figures may still be `null` with their reason, see
+    /// [`QualityReport::volume_not_computed`]).
+    Computed,
+    /// Not asked for ([`AnalysisParts::quality`]).
+    NotRequested,
+    /// Asked for but not computed: the wrench-space hull exceeded its facet cap or failed
+    /// numerically. Closure, minimum friction and contact forces do not depend on it.
+    NotComputed { reason: NotComputed },
+}
+
+impl fmt::Display for QualityOutcome {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            QualityOutcome::Computed => f.write_str("computed"),
+            QualityOutcome::NotRequested => f.write_str("not requested"),
+            QualityOutcome::NotComputed { reason } => write!(f, "{reason}"),
+        }
+    }
 }
 
 fn finite(x: f64) -> Option<f64> {
@@ -844,29 +874,48 @@ pub fn analyze_grasp(
         None
     };
     let mut notes = Vec::new();
-    let quality = match options
-        .parts
-        .quality
-        .then(|| {
-            grasp_quality(
-                contacts,
-                com,
-                &QualityOptions {
-                    length_scale: object.length_scale(),
-                    ..options.quality
-                },
-            )
-        })
-        .transpose()
-    {
-        Ok(q) => q,
-        Err(QualityError::Input(e)) => return Err(e),
-        Err(other) => {
-            notes.push(format!("quality: not available ({other})"));
-            None
+    let (quality, quality_outcome) = if options.parts.quality {
+        let q = grasp_quality(
+            contacts,
+            com,
+            &QualityOptions {
+                length_scale: object.length_scale(),
+                ..options.quality
+            },
+        );
+        match q {
+            Ok(q) => (Some(q), QualityOutcome::Computed),
+            Err(QualityError::Input(e)) => return Err(e),
+            Err(QualityError::Hull(e)) => {
+                let reason = match e {
+                    orchard_hull::HullError::FacetLimit { limit } => NotComputed::FacetLimit {
+                        limit,
+                        primitive_wrenches: primitive_wrenches(
+                            contacts,
+                            com,
+                            options.quality.cone_edges,
+                            object.length_scale(),
+                        )
+                        .map_or(0, |p| p.wrenches.len()),
+                    },
+                    other => NotComputed::HullFailure {
+                        message: other.to_string(),
+                    },
+                };
+                notes.push(format!("quality: {reason}"));
+                (None, QualityOutcome::NotComputed { reason })
+            }
         }
+    } else {
+        (None, QualityOutcome::NotRequested)
     };
     if let Some(q) = &quality {
+        if let Some(r) = &q.volume_not_computed {
+            notes.push(format!("volume: {r}"));
+        }
+        if let Some(r) = &q.linf_not_computed {
+            notes.push(format!("epsilon_linf: {r}"));
+        }
         if let (false, Some(lo), Some(hi)) = (q.linf_exact, q.epsilon_linf, q.epsilon_linf_upper) {
             notes.push(format!(
                 "epsilon_linf: refinement capped; the exact value lies in [{lo}, {hi}]"
@@ -1006,6 +1055,7 @@ pub fn analyze_grasp(
         volume: quality
             .as_ref()
             .and_then(|q| q.volume_l1.filter(|x| x.is_finite())),
+        quality_outcome,
         quality,
         min_friction: min_friction_report.as_ref().and_then(|r| r.mu_min),
         contact_forces,

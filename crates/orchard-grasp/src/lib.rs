@@ -39,7 +39,7 @@ pub mod solver;
 pub mod stiffness;
 pub mod wrench;
 
-pub use analysis::{analyze_grasp, AnalysisOptions, ContactLimits, GraspAnalysis};
+pub use analysis::{analyze_grasp, AnalysisOptions, ContactLimits, GraspAnalysis, QualityOutcome};
 pub use cones::{cone_margin, friction_utilisation, DEFAULT_EDGES};
 pub use error::GraspError;
 pub use force_closure::{

@@ -130,6 +130,12 @@ pub struct QualityOptions {
     /// with 8-edge cones, single-threaded, about 1.6x for point, 1.9x for soft and 8x for patch
     /// contacts, and 2x more with [`QualityOptions::epsilon_split`]; `quality` bench).
     pub compute_volume: bool,
+    /// Cap on the facets of the full L1 hull built for the volume (default
+    /// [`DEFAULT_VOLUME_MAX_FACETS`]; `None`: only [`HullOptions::max_facets`]). A hull that
+    /// would exceed it is abandoned: the volume is reported as not computed
+    /// ([`QualityReport::volume_not_computed`]) and the epsilons come from the nearest-facet
+    /// search, which needs only the facets near the origin.
+    pub volume_max_facets: Option<usize>,
     /// Cap on the refinement rounds of the L-infinity epsilon (default 500).
     pub linf_max_rounds: usize,
     /// Support points added per refinement round, from the nearest unconfirmed facets
@@ -171,10 +177,63 @@ impl Default for QualityOptions {
             length_scale: None,
             compute_linf: true,
             compute_volume: true,
+            volume_max_facets: Some(DEFAULT_VOLUME_MAX_FACETS),
             linf_max_rounds: 500,
             linf_points_per_round: 8,
             epsilon_split: None,
             hull: HullOptions::default(),
+        }
+    }
+}
+
+/// The default cap on the facets of the full L1 hull of the volume
+/// ([`QualityOptions::volume_max_facets`]): a fifth of the hull crate's
+/// [`orchard_hull::DEFAULT_MAX_FACETS`], so a volume out of reach costs a few seconds instead of
+/// the quarter minute it takes to reach that cap. The 13-contact grasps of the benchmarks have
+/// about 10^4 facets (patch: about 10^5); a hull of a thousand soft contacts would have
+/// several 10^6.
+pub const DEFAULT_VOLUME_MAX_FACETS: usize = 1_000_000;
+
+/// Why a quality figure that was asked for is not computed (`None` in the report).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum NotComputed {
+    /// The hull behind the figure would have more than `limit` facets (the output is too
+    /// large for the cap, not a failure): [`QualityOptions::volume_max_facets`] for the
+    /// volume, [`HullOptions::max_facets`] for the others.
+    FacetLimit {
+        limit: usize,
+        primitive_wrenches: usize,
+    },
+    /// The hull failed numerically ([`HullError::Topology`] and the like).
+    HullFailure { message: String },
+}
+
+impl NotComputed {
+    fn from_hull(e: &HullError, primitive_wrenches: usize) -> Self {
+        match e {
+            HullError::FacetLimit { limit } => NotComputed::FacetLimit {
+                limit: *limit,
+                primitive_wrenches,
+            },
+            other => NotComputed::HullFailure {
+                message: other.to_string(),
+            },
+        }
+    }
+}
+
+impl std::fmt::Display for NotComputed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NotComputed::FacetLimit {
+                limit,
+                primitive_wrenches,
+            } => write!(
+                f,
+                "not computed: the hull of the {primitive_wrenches} primitive wrenches exceeds {limit} facets"
+            ),
+            NotComputed::HullFailure { message } => write!(f, "not computed: {message}"),
         }
     }
 }
@@ -349,10 +408,19 @@ pub struct QualityReport {
     /// Simplicial facets of the final inner polytope of the L-infinity wrench space (summed
     /// over the cells when split).
     pub linf_hull_facets: usize,
+    /// Why `epsilon_linf` is `None` although it was asked for (its refinement hull exceeded
+    /// the facet cap or failed); `None` otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub linf_not_computed: Option<NotComputed>,
     /// Volume of the L1 wrench space (N^6, in the scaled coordinates); `None` when not computed
-    /// ([`QualityOptions::compute_volume`], or [`QualityStatus::OutOfRange`]), 0 for a
-    /// degenerate grasp.
+    /// ([`QualityOptions::compute_volume`], [`QualityReport::volume_not_computed`], or
+    /// [`QualityStatus::OutOfRange`]), 0 for a degenerate grasp.
     pub volume_l1: Option<f64>,
+    /// Why `volume_l1` is `None` although it was asked for (the full hull exceeded
+    /// [`QualityOptions::volume_max_facets`], or failed); `None` otherwise. The epsilons are
+    /// then those of the nearest-facet search (the same values).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub volume_not_computed: Option<NotComputed>,
     /// Number of primitive wrenches.
     pub primitive_wrenches: usize,
     /// Simplicial facets of the full L1 hull (0 when it was not built).
@@ -589,7 +657,9 @@ fn quality_at_tolerance(
         linf_exact: options.compute_linf,
         linf_rounds: 0,
         linf_hull_facets: 0,
+        linf_not_computed: None,
         volume_l1: zero_if(options.compute_volume),
+        volume_not_computed: None,
         primitive_wrenches: prim.wrenches.len(),
         hull_facets: 0,
         hull_vertices: 0,
@@ -598,17 +668,31 @@ fn quality_at_tolerance(
         hull_relative_tolerance: options.hull.relative_tolerance,
     };
     // With the volume wanted, the full hull is built anyway and gives epsilon for free;
-    // without, the nearest-facet search avoids most of it (module docs).
-    let (eps1, tol, start) = if options.compute_volume {
-        let full = match ConvexHull::with_options(&prim.wrenches, &options.hull) {
-            Ok(h) => h,
+    // without, the nearest-facet search avoids most of it (module docs). A full hull beyond
+    // its facet cap falls back to the search, the volume not computed.
+    let mut full = None;
+    if options.compute_volume {
+        let mut hull_options = options.hull;
+        if let Some(cap) = options.volume_max_facets {
+            hull_options.max_facets = Some(hull_options.max_facets.map_or(cap, |m| m.min(cap)));
+        }
+        match ConvexHull::with_options(&prim.wrenches, &hull_options) {
+            Ok(h) => {
+                report.volume_l1 = Some(h.volume());
+                report.hull_facets = h.num_facets();
+                report.hull_vertices = h.vertices().len();
+                full = Some(h);
+            }
+            Err(e @ HullError::FacetLimit { .. }) => {
+                report.volume_l1 = None;
+                report.volume_not_computed = Some(NotComputed::from_hull(&e, prim.wrenches.len()));
+            }
             Err(_) if coarse => return out_of_range(report),
             Err(HullError::Degenerate { rank }) => return degenerate(prim, report, rank),
             Err(e) => return Err(QualityError::Hull(e)),
-        };
-        report.volume_l1 = Some(full.volume());
-        report.hull_facets = full.num_facets();
-        report.hull_vertices = full.vertices().len();
+        }
+    }
+    let (eps1, tol, start) = if let Some(full) = full {
         let (_, eps1) = full.min_offset_facet();
         (eps1, full.tolerance(), Some(full))
     } else {
@@ -655,6 +739,13 @@ fn quality_at_tolerance(
     if let (true, Some(start)) = (options.compute_linf, start) {
         let linf = match epsilon_linf(prim, start, options) {
             Err(QualityError::Hull(_)) if coarse => return out_of_range(report),
+            Err(QualityError::Hull(e @ HullError::FacetLimit { .. })) => {
+                report.epsilon_linf = None;
+                report.epsilon_linf_upper = None;
+                report.linf_exact = false;
+                report.linf_not_computed = Some(NotComputed::from_hull(&e, prim.wrenches.len()));
+                return Ok(report);
+            }
             r => r?,
         };
         report.epsilon_linf = Some(linf.lower);

@@ -5,8 +5,8 @@
 use nalgebra::{Point3, Rotation3, Unit, Vector3};
 use orchard_contact::{Contact, ContactFrame, ContactModel};
 use orchard_grasp::quality::{
-    distance_to_l1_set, grasp_quality, primitive_wrenches, quality_of_wrenches, PrimitiveWrenches,
-    QualityError, QualityOptions, QualityStatus,
+    distance_to_l1_set, grasp_quality, primitive_wrenches, quality_of_wrenches, NotComputed,
+    PrimitiveWrenches, QualityError, QualityOptions, QualityStatus,
 };
 use orchard_grasp::GraspError;
 use orchard_hull::ConvexHull;
@@ -1032,4 +1032,45 @@ fn huge_capacities_are_out_of_range_or_rejected_by_name_never_a_hull_failure() {
         );
         assert!(located, "{err:?}");
     }
+}
+
+/// A full hull beyond `volume_max_facets` is abandoned, not an error: the volume is `None`
+/// with the typed reason, and the epsilons (from the nearest-facet search) equal those of the
+/// uncapped full hull, the other path.
+#[test]
+fn a_volume_hull_beyond_its_facet_cap_leaves_the_volume_uncomputed_and_the_epsilons_exact() {
+    let soft = ContactModel::Soft {
+        mu: 0.4,
+        e_n: 0.004,
+    };
+    let contacts = spread(13, soft, 7);
+    let full = grasp_quality(&contacts, Point3::origin(), &QualityOptions::default()).unwrap();
+    assert_eq!(full.status, QualityStatus::ForceClosure);
+    assert!(full.hull_facets > 200, "{}", full.hull_facets);
+    assert!(full.volume_not_computed.is_none());
+    let capped = QualityOptions {
+        volume_max_facets: Some(200),
+        ..QualityOptions::default()
+    };
+    let r = grasp_quality(&contacts, Point3::origin(), &capped).unwrap();
+    assert_eq!(r.status, QualityStatus::ForceClosure);
+    assert_eq!(r.volume_l1, None);
+    assert_eq!(r.hull_facets, 0);
+    assert_eq!(
+        r.volume_not_computed,
+        Some(NotComputed::FacetLimit {
+            limit: 200,
+            primitive_wrenches: 13 * 10
+        })
+    );
+    let why = r.volume_not_computed.as_ref().unwrap().to_string();
+    assert!(
+        why.contains("130 primitive wrenches") && why.contains("200 facets"),
+        "{why}"
+    );
+    let (a, b) = (r.epsilon_l1, full.epsilon_l1);
+    assert!(close(a, b, 1e-9), "{a} vs {b}");
+    let (a, b) = (r.epsilon_linf.unwrap(), full.epsilon_linf.unwrap());
+    assert!(r.linf_exact && full.linf_exact);
+    assert!(close(a, b, 1e-8), "{a} vs {b}");
 }

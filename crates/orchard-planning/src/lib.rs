@@ -58,4 +58,7 @@ pub use fingertip_grasp::{
     FingertipGrasp, FingertipGraspOptions, FingertipTarget, GraspReach, PinchLayout, Sphere,
     NOMINAL_PATCH_FORCE,
 };
-pub use paper::{LARGE_CITRUS_DIAMETER, LARGE_CITRUS_MASS, NAVEL_ORANGE_DIAMETER};
+pub use paper::{
+    hertz_default_fruit, pinch_default_fruit, RoundFruit, HERTZ_DEFAULT_OBJECT,
+    PINCH_DEFAULT_OBJECT,
+};

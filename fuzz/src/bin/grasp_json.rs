@@ -1,6 +1,9 @@
 //! The grasp file (JSON) of `grasp analyze`: `GraspProblem::from_json_str` never panics, an
 //! error names the field, and an accepted problem with a handful of contacts analyses without
-//! a panic and with no NaN or infinity in the report.
+//! a panic and with no NaN or infinity anywhere in the report (checked on its `Debug` text:
+//! the JSON rendering would hide a non-finite float as `null`). Problems of up to four
+//! contacts get the whole analysis (closure, LP check, minimum friction, quality, forces),
+//! larger ones (up to eight) closure and forces only.
 
 #![no_main]
 
@@ -8,28 +11,27 @@ use libfuzzer_sys::fuzz_target;
 use orchard_grasp::analysis::{analyze_grasp, AnalysisOptions, AnalysisParts};
 use orchard_grasp::GraspProblem;
 
-fn finite(v: &serde_json::Value) -> bool {
-    match v {
-        serde_json::Value::Number(n) => n.as_f64().is_none_or(f64::is_finite),
-        serde_json::Value::Array(a) => a.iter().all(finite),
-        serde_json::Value::Object(m) => m.values().all(finite),
-        _ => true,
-    }
-}
-
 fuzz_target!(|data: &[u8]| {
     let text = orchard_fuzz::text(data);
     match GraspProblem::from_json_str(&text) {
         Ok(p) => {
-            if p.contacts().len() <= 8 {
+            let n = p.contacts().len();
+            if n <= 8 {
                 let options = AnalysisOptions {
-                    parts: AnalysisParts::FORCES_ONLY,
+                    parts: if n <= 4 {
+                        AnalysisParts::ALL
+                    } else {
+                        AnalysisParts::FORCES_ONLY
+                    },
                     ..AnalysisOptions::default()
                 };
-                if let Ok(a) = analyze_grasp(&p, &options) {
-                    let v = serde_json::to_value(&a).expect("the report serialises");
-                    assert!(finite(&v), "non-finite number in the report");
+                let a = analyze_grasp(&p, &options)
+                    .unwrap_or_else(|e| panic!("a validated problem fails to analyse: {e}"));
+                let debug = format!("{a:?}");
+                if let Some(at) = orchard_fuzz::non_finite_token(&debug) {
+                    panic!("non-finite number in the report near {at:?}");
                 }
+                serde_json::to_string(&a).expect("the report serialises");
             }
         }
         Err(e) => assert!(!e.to_string().is_empty()),

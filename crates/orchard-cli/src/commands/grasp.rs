@@ -241,7 +241,7 @@ pub fn render(a: &GraspAnalysis) -> String {
             opt(a.epsilon_linf, 4),
             a.volume.map_or_else(|| "n/a".into(), |v| format!("{v:.3e}"))
         )),
-        None => s.push_str("quality: not available (see the notes)\n"),
+        None => s.push_str(&format!("quality: {}\n", a.quality_outcome)),
     }
     if let (Some(w), Some(r)) = (&a.wrench, &a.force_optimization) {
         s.push_str(&format!(

@@ -13,7 +13,7 @@ use std::collections::BTreeMap;
 use orchard_planning::{
     analyze_fingertip_grasp, fingertip_grasp, gravity_palm_down_h, pinch_targets,
     FingertipAnalysisOptions, FingertipGrasp, FingertipGraspAnalysis, FingertipGraspOptions,
-    ObjectLoad, PinchLayout, Sphere, LARGE_CITRUS_DIAMETER, LARGE_CITRUS_MASS,
+    ObjectLoad, PinchLayout, Sphere,
 };
 use serde::Serialize;
 
@@ -27,10 +27,11 @@ use crate::units::{G_PER_KG, MA_PER_A, MM_PER_M, MPA_PER_PA};
 pub struct PinchArgs {
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Fruit diameter, mm [default: 61, paper Table 2's large citrus; 38 mm is the small one].
+    /// Fruit diameter, mm [default: the object library's `large_citrus_61`, 61 mm (paper Table
+    /// 2); 38 mm is the small citrus].
     #[arg(long, value_name = "MM", allow_negative_numbers = true)]
     pub diameter_mm: Option<f64>,
-    /// Fruit mass, g [default: 138, paper Table 2's large citrus].
+    /// Fruit mass, g [default: the object library's `large_citrus_61`, 138 g].
     #[arg(long, value_name = "G", allow_negative_numbers = true)]
     pub mass_g: Option<f64>,
     /// Also check the dynamic test: 1.8 m/s² along each axis of H, both signs.
@@ -54,10 +55,9 @@ pub struct PinchReport {
 
 /// Plans and analyses the pinch (used by `demo` too).
 pub fn compute(args: &PinchArgs) -> anyhow::Result<PinchReport> {
-    let diameter_m = args
-        .diameter_mm
-        .map_or(LARGE_CITRUS_DIAMETER, |d| d / MM_PER_M);
-    let mass = args.mass_g.map_or(LARGE_CITRUS_MASS, |m| m / G_PER_KG);
+    let fruit = orchard_planning::pinch_default_fruit()?;
+    let diameter_m = args.diameter_mm.map_or(fruit.diameter, |d| d / MM_PER_M);
+    let mass = args.mass_g.map_or(fruit.mass, |m| m / G_PER_KG);
     if !(diameter_m.is_finite() && diameter_m > 0.0) {
         return Err(bad_input(format!(
             "--diameter-mm: must be > 0, got {}",

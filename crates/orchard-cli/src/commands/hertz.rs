@@ -144,7 +144,7 @@ pub fn hertz_report(args: &HertzArgs) -> anyhow::Result<HertzReport> {
     };
     let r2 = match args.r2_mm {
         Some(mm) => radius_m(mm, "--r2-mm")?,
-        None => orchard_planning::NAVEL_ORANGE_DIAMETER / 2.0,
+        None => orchard_planning::hertz_default_fruit()?.diameter / 2.0,
     };
     let pair = HertzPair::spheres(r1, e1, r2, e2).bad_input()?;
     let patch = pair.at_force(args.force_n).bad_input_in("--force-n")?;
@@ -191,7 +191,7 @@ pub fn hertz_report(args: &HertzArgs) -> anyhow::Result<HertzReport> {
 
 /// The text rendering (mm, MPa).
 pub fn render(r: &HertzReport) -> String {
-    let p = r.patch.in_paper_units();
+    let p = &r.patch;
     let name = |b: &BodyReport| b.material.clone().unwrap_or_else(|| "(given E, nu)".into());
     let mut s = format!(
         "Hertz contact: {} (R1 = {:.2} mm, E1 = {:.2} MPa, nu1 = {:.2}) on {} (R2 = {:.2} mm, E2 = {:.2} MPa, nu2 = {:.2}), F = {} N\n",
@@ -209,14 +209,39 @@ pub fn render(r: &HertzReport) -> String {
     let mut row = |q: &str, v: f64, digits: usize, u: &str| {
         t.row([q.to_string(), format!("{v:.digits$}"), u.to_string()])
     };
-    row("E* (eq. 13)", p.e_star_mpa, 3, "MPa");
-    row("R (eq. 12)", p.r_mm, 3, "mm");
-    row("indentation d (eq. 13)", p.d_mm, 4, "mm");
-    row("contact radius a (eq. 14)", p.a_mm, 4, "mm");
-    row("peak pressure p0 (eq. 15 corr.)", p.p0_mpa, 4, "MPa");
-    row("mean pressure", p.p_mean_mpa, 4, "MPa");
-    row("normal stiffness 2E*a", p.k_n_n_per_mm, 3, "N/mm");
-    row("tangential stiffness 8G*a", p.k_t_n_per_mm, 3, "N/mm");
+    row("E* (eq. 13)", p.e_star_pa * MPA_PER_PA, 3, "MPa");
+    row("R (eq. 12)", p.effective_radius_m * MM_PER_M, 3, "mm");
+    row(
+        "indentation d (eq. 13)",
+        p.indentation_m * MM_PER_M,
+        4,
+        "mm",
+    );
+    row(
+        "contact radius a (eq. 14)",
+        p.contact_radius_m * MM_PER_M,
+        4,
+        "mm",
+    );
+    row(
+        "peak pressure p0 (eq. 15 corr.)",
+        p.peak_pressure_pa * MPA_PER_PA,
+        4,
+        "MPa",
+    );
+    row("mean pressure", p.mean_pressure_pa * MPA_PER_PA, 4, "MPa");
+    row(
+        "normal stiffness 2E*a",
+        p.normal_stiffness_n_per_m / MM_PER_M,
+        3,
+        "N/mm",
+    );
+    row(
+        "tangential stiffness 8G*a",
+        p.tangential_stiffness_n_per_m / MM_PER_M,
+        3,
+        "N/mm",
+    );
     row(
         "torsional stiffness",
         r.patch.torsional_stiffness_nm_per_rad * MM_PER_M,

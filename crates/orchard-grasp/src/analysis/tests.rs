@@ -367,3 +367,41 @@ fn held_grip_without_hertz_data_is_not_evaluated_with_the_reason() {
     }
     assert_eq!(a.load_case_summary.unwrap().held, 0);
 }
+
+/// A wrench-space hull beyond its facet cap does not fail the analysis: the quality is
+/// reported as not computed with the typed reason (and a note), while closure, minimum
+/// friction and the contact forces are those of the uncapped analysis.
+#[test]
+fn a_quality_hull_beyond_its_facet_cap_is_not_computed_and_the_rest_is_unchanged() {
+    let p = example("citrus_power_13_patch.json");
+    let full = analyze_grasp(&p, &AnalysisOptions::default()).unwrap();
+    assert_eq!(full.quality_outcome, QualityOutcome::Computed);
+    let mut options = AnalysisOptions::default();
+    options.quality.hull.max_facets = Some(40);
+    let a = analyze_grasp(&p, &options).unwrap();
+    let QualityOutcome::NotComputed { reason } = &a.quality_outcome else {
+        panic!("{:?}", a.quality_outcome);
+    };
+    assert_eq!(
+        *reason,
+        NotComputed::FacetLimit {
+            limit: 40,
+            primitive_wrenches: full.quality.as_ref().unwrap().primitive_wrenches
+        }
+    );
+    assert!(a.quality.is_none() && a.epsilon_l1.is_none() && a.volume.is_none());
+    assert!(
+        a.notes.iter().any(|n| n.contains("quality: not computed")),
+        "{:?}",
+        a.notes
+    );
+    assert!(a.quality_outcome.to_string().contains("exceeds 40 facets"));
+    assert_eq!(a.closure, full.closure);
+    assert_eq!(a.min_friction, full.min_friction);
+    assert_eq!(a.contact_forces, full.contact_forces);
+    assert!(matches!(a.contact_forces, Some(Some(_))));
+    // Without the quality asked for, it says so.
+    options.parts.quality = false;
+    let b = analyze_grasp(&p, &options).unwrap();
+    assert_eq!(b.quality_outcome, QualityOutcome::NotRequested);
+}
