@@ -131,7 +131,21 @@ fn in_range(path: &str, x: f64, [lo, hi]: [f64; 2], unit: &str) -> Result<f64, P
     if x.is_finite() && (lo..=hi).contains(&x) {
         Ok(x)
     } else {
-        fail(path, format!("must be in [{lo}, {hi}]{unit}, got {x}"))
+        fail(
+            path,
+            format!("must be in [{lo}, {hi}]{unit}, got {}", short(x)),
+        )
+    }
+}
+
+/// `x` as written, or in exponent form when that is shorter (`1e308`, not 309 digits).
+fn short(x: f64) -> String {
+    let plain = format!("{x}");
+    let exp = format!("{x:e}");
+    if exp.len() < plain.len() {
+        exp
+    } else {
+        plain
     }
 }
 
@@ -140,7 +154,7 @@ fn coordinates(path: &str, p: &[f64]) -> Result<(), ProblemError> {
         if !(x.is_finite() && x.abs() <= MAX_COORDINATE) {
             return fail(
                 format!("{path}[{i}]"),
-                format!("must be within +-{MAX_COORDINATE} m, got {x}"),
+                format!("must be within +-{MAX_COORDINATE} m, got {}", short(x)),
             );
         }
     }
@@ -362,7 +376,10 @@ impl GraspProblem {
             if !(w.is_finite() && w.abs() <= MAX_WRENCH_COMPONENT) {
                 return fail(
                     format!("wrench[{i}]"),
-                    format!("must be within +-{MAX_WRENCH_COMPONENT} (N, N m), got {w}"),
+                    format!(
+                        "must be within +-{MAX_WRENCH_COMPONENT} (N, N m), got {}",
+                        short(w)
+                    ),
                 );
             }
         }

@@ -561,3 +561,17 @@ mod properties {
         }
     }
 }
+
+/// A value far out of range is echoed in exponent form, not as hundreds of digits.
+#[test]
+fn an_out_of_range_value_is_echoed_short() {
+    let text = r#"{"object": {"center_of_mass": [0, 0, 0]},
+        "contacts": [{"position": [0.03, 0, 0], "normal": [-1, 0, 0], "model": "soft",
+                      "friction": 0.4, "torsional_friction": 1e308}]}"#;
+    let e = GraspProblem::from_json_str(text).unwrap_err().to_string();
+    assert!(
+        e.contains("contacts[0].torsional_friction") && e.contains("got 1e308"),
+        "{e}"
+    );
+    assert!(e.len() < 200, "{e}");
+}
