@@ -42,7 +42,7 @@ pub mod solver;
 pub mod stiffness;
 pub mod wrench;
 
-pub use analysis::{analyze_grasp, AnalysisOptions, ContactLimits, GraspAnalysis};
+pub use analysis::{analyze_grasp, AnalysisOptions, ContactLimits, GraspAnalysis, QualityOutcome};
 pub use compliant_grip::{
     compliant_grip, CompliantContact, CompliantGrip, CompliantGripOptions, CompliantGripStatus,
     ContactState, GripCommand, GripLinearization,
