@@ -32,7 +32,7 @@ pub enum ModelError {
         message: String,
     },
     /// The file's format is not recognised (by extension).
-    #[error("{source_name}: unknown model format (expected .toml or .urdf)")]
+    #[error("{source_name}: unknown model format (expected .toml, .urdf, .xml or .mjcf)")]
     UnknownFormat { source_name: String },
 }
 

@@ -19,6 +19,7 @@ pub mod builtin;
 pub mod dh;
 pub mod error;
 pub mod joint_config;
+pub mod mjcf;
 pub mod model;
 pub mod model_file;
 pub mod ranges;
@@ -36,7 +37,8 @@ pub use builtin::{orchard_hand, ORCHARD_HAND_TOML};
 pub use model_file::from_toml_str;
 
 /// Loads a hand model from a file, by extension: `.toml` (the model file format, see
-/// [`model_file`]) or `.urdf` (see [`urdf::load_urdf`]). Any other extension is
+/// [`model_file`]), `.urdf` (see [`urdf::load_urdf`]) or `.xml`/`.mjcf` (MJCF, see
+/// [`mjcf::load_mjcf`]). Any other extension is
 /// [`ModelError::UnknownFormat`].
 pub fn load_model(path: &std::path::Path) -> Result<HandModel, ModelError> {
     match path
@@ -47,6 +49,7 @@ pub fn load_model(path: &std::path::Path) -> Result<HandModel, ModelError> {
     {
         Some("toml") => model_file::load_toml(path),
         Some("urdf") => urdf::load_urdf(path),
+        Some("xml") | Some("mjcf") => mjcf::load_mjcf(path),
         _ => Err(ModelError::UnknownFormat {
             source_name: path.display().to_string(),
         }),

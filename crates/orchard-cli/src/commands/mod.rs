@@ -5,6 +5,7 @@ use clap::{CommandFactory, Parser, Subcommand};
 use crate::output::OutputMode;
 
 pub mod demo;
+pub mod export;
 pub mod fk;
 pub mod gestures;
 pub mod grasp;
@@ -52,6 +53,8 @@ pub enum Command {
     Objects(objects::ObjectsArgs),
     /// The orchard gestures (13, paper Figure 1 reconstructed) and the Table 2 groups.
     Gestures(gestures::GesturesArgs),
+    /// A hand model as URDF or MJCF, or a MuJoCo scene of a planned grasp (--gesture, --object).
+    Export(export::ExportArgs),
 }
 
 /// The command-line parser: [`Cli`] with every option that takes a value accepting a negative
@@ -86,5 +89,6 @@ pub fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Grasp(a) => grasp::run(a, out),
         Command::Objects(a) => objects::run(a, out),
         Command::Gestures(a) => gestures::run(a, out),
+        Command::Export(a) => export::run(a, out),
     }
 }
