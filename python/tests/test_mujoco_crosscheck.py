@@ -130,5 +130,32 @@ class CoupledSwingMovesBothFingers(unittest.TestCase):
         self.assertAlmostEqual(ring, -index, delta=1e-3)
 
 
+class GraspSceneStartsInThePlannedGrasp(unittest.TestCase):
+    """`export mjcf --gesture two_finger_pinch --object cherry_tomato_26` (Table 2 group a)."""
+
+    def test_keyframe_holds_the_plan_and_mujoco_measures_the_planned_contact_gaps(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "scene.xml"
+            args = ["export", "mjcf", "--gesture", "two_finger_pinch", "--object", "cherry_tomato_26"]
+            scene = json.loads(run([*args, "--json"]))
+            path.write_text(scene["mjcf"]["text"])
+            m = mujoco.MjModel.from_xml_path(str(path))
+        d = mujoco.MjData(m)
+        mujoco.mj_resetDataKeyframe(m, d, m.key("grasp").id)
+        mujoco.mj_forward(m, d)
+        plan = scene["plan"]
+        for name, value in plan["configuration"].items():
+            self.assertEqual(d.qpos[m.jnt_qposadr[m.joint(name).id]], value, name)
+        obj = [g for g in range(m.ngeom) if m.geom_bodyid[g] == m.body("object").id]
+        for c in plan["contacts"]:
+            link = m.body(c["link"]).id
+            geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] == link]
+            dist = min(
+                mujoco.mj_geomDistance(m, d, g, o, 0.01, None) for g in geoms for o in obj
+            )
+            print(f"{c['link']}: planned gap {c['gap'] * 1e3:+.4f} mm, MuJoCo {dist * 1e3:+.4f} mm")
+            self.assertAlmostEqual(dist, c["gap"], delta=1e-6)
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
