@@ -26,24 +26,22 @@ use crate::inertia::link_inertia;
 use crate::xml::{nums, Xml};
 use crate::{coupling_terms, extra_pads, ExportError, Exported};
 
-/// URDF's roll, pitch, yaw of a rotation (`R = Rz(yaw) Ry(pitch) Rx(roll)`), with the pitch
-/// from `atan2` (well conditioned near +-90 deg, where `asin` loses half the digits) and, at the
-/// gimbal lock, yaw 0.
+/// URDF's roll, pitch, yaw of a rotation (`R = Rz(yaw) Ry(pitch) Rx(roll)`): the pitch from
+/// `atan2` (well conditioned near +-90 deg, where `asin` loses half the digits), the yaw from
+/// the first column, and the roll from what remains,
+/// `Rx(roll) = (Rz(yaw) Ry(pitch))^T R`, whose entries are of order 1 even near the lock.
 pub fn rpy(q: &UnitQuaternion<f64>) -> [f64; 3] {
     let m = q.to_rotation_matrix().into_inner();
-    let c = m[(2, 1)].hypot(m[(2, 2)]);
+    let c = m[(0, 0)].hypot(m[(1, 0)]);
     let pitch = (-m[(2, 0)]).atan2(c);
-    if c > 1e-12 {
-        [
-            m[(2, 1)].atan2(m[(2, 2)]),
-            pitch,
-            m[(1, 0)].atan2(m[(0, 0)]),
-        ]
-    } else if pitch > 0.0 {
-        [m[(0, 1)].atan2(m[(1, 1)]), pitch, 0.0]
-    } else {
-        [(-m[(0, 1)]).atan2(m[(1, 1)]), pitch, 0.0]
-    }
+    // atan2(0, 0) = 0 at the exact lock; near it the roll below absorbs the yaw's error.
+    let yaw = m[(1, 0)].atan2(m[(0, 0)]);
+    let rest = (UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw)
+        * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), pitch))
+    .inverse()
+        * q;
+    let r = rest.to_rotation_matrix().into_inner();
+    [r[(2, 1)].atan2(r[(1, 1)]), pitch, yaw]
 }
 
 /// `xyz` and `rpy` of a placement.

@@ -11,11 +11,16 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 fn data(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel)
 }
 
 fn menagerie() -> HandModel {
-    load_mjcf(&data("crates/orchard-model/tests/data/mjcf/menagerie_style.xml")).unwrap()
+    load_mjcf(&data(
+        "crates/orchard-model/tests/data/mjcf/menagerie_style.xml",
+    ))
+    .unwrap()
 }
 
 fn config(model: &HandModel, values: &[(&str, f64)]) -> JointVector {
@@ -29,14 +34,36 @@ fn config(model: &HandModel, values: &[(&str, f64)]) -> JointVector {
 #[test]
 fn menagerie_style_classes_childclass_and_joint_anchors_give_mujocos_body_positions() {
     let m = menagerie();
-    let q = config(&m, &[("finger_swing", 0.2), ("finger_flex", 0.7), ("finger_dip", 0.35), ("thumb_slide", 0.004)]);
+    let q = config(
+        &m,
+        &[
+            ("finger_swing", 0.2),
+            ("finger_flex", 0.7),
+            ("finger_dip", 0.35),
+            ("thumb_slide", 0.004),
+        ],
+    );
     let mut d = KinematicsData::new(&m);
     forward_kinematics(&m, &mut d, &q);
     // MuJoCo 3.3.7's xpos for the same file (mesh geom removed) and the same qpos.
     let mujoco = [
         ("finger_base", [0.0, 0.0, 0.05]),
-        ("finger_distal", [0.017639023488070785, 0.015583287289386129, 0.08326639888530715]),
-        ("finger_tip", [0.03714115817759196, 0.03281254988596032, 0.09819353032205895]),
+        (
+            "finger_distal",
+            [
+                0.017639023488070785,
+                0.015583287289386129,
+                0.08326639888530715,
+            ],
+        ),
+        (
+            "finger_tip",
+            [
+                0.03714115817759196,
+                0.03281254988596032,
+                0.09819353032205895,
+            ],
+        ),
         ("thumb_base", [0.03, 0.0, -0.004000000000000001]),
     ];
     for (name, p) in mujoco {
@@ -51,14 +78,23 @@ fn menagerie_style_defaults_reach_joints_geoms_and_actuators() {
     let m = menagerie();
     // Degrees converted; the swing class overrides the hand class's axis and range.
     let swing = m.joint(m.joint_id("finger_swing").unwrap());
-    assert_eq!(swing.kind.axis().unwrap().into_inner(), nalgebra::Vector3::z());
+    assert_eq!(
+        swing.kind.axis().unwrap().into_inner(),
+        nalgebra::Vector3::z()
+    );
     assert!((swing.limits.upper - 20f64.to_radians()).abs() < 1e-15);
     let flex = m.joint(m.joint_id("finger_flex").unwrap());
     assert!((flex.limits.upper - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
-    assert!(matches!(m.joint(m.joint_id("thumb_slide").unwrap()).kind, JointKind::Prismatic { .. }));
+    assert!(matches!(
+        m.joint(m.joint_id("thumb_slide").unwrap()).kind,
+        JointKind::Prismatic { .. }
+    ));
     // The visual-class mesh is not collision geometry; the box is.
     assert_eq!(m.link(m.link_id("palm").unwrap()).collision.len(), 1);
-    assert_eq!(m.link(m.link_id("finger_distal").unwrap()).collision.len(), 2);
+    assert_eq!(
+        m.link(m.link_id("finger_distal").unwrap()).collision.len(),
+        2
+    );
     // Actuators: named, in file order; the class's ctrlrange and forcerange; gear 2 halves the
     // ratio; the equality drives finger_dip from the flex actuator at half its ratio.
     let names: Vec<_> = m.actuators().iter().map(|a| a.name.as_str()).collect();
@@ -66,7 +102,10 @@ fn menagerie_style_defaults_reach_joints_geoms_and_actuators() {
     let flex_act = &m.actuators()[0];
     assert_eq!((flex_act.limits.lower, flex_act.limits.upper), (0.0, 1.5));
     assert_eq!(flex_act.stall_torque, Some(0.5));
-    assert_eq!((m.actuators()[1].limits.lower, m.actuators()[1].limits.upper), (-0.6, 0.6));
+    assert_eq!(
+        (m.actuators()[1].limits.lower, m.actuators()[1].limits.upper),
+        (-0.6, 0.6)
+    );
     let a = m.coupling().matrix();
     let dof = |n: &str| m.dof_id(n).unwrap().0;
     assert_eq!(a[(dof("finger_flex"), 0)], 1.0);
@@ -89,10 +128,16 @@ fn error_of(xml: &str) -> String {
 fn mjcf_errors_name_the_element_and_the_line() {
     let ball = "<mujoco>\n<worldbody>\n<body name=\"palm\">\n<body name=\"f\">\n<joint name=\"j\" type=\"ball\"/>\n</body></body></worldbody></mujoco>";
     let e = error_of(ball);
-    assert!(e.contains("body 'f' joint 'j'") && e.contains("line 5") && e.contains("ball"), "{e}");
+    assert!(
+        e.contains("body 'f' joint 'j'") && e.contains("line 5") && e.contains("ball"),
+        "{e}"
+    );
     let eq = "<mujoco><worldbody><body name=\"palm\"><body name=\"f\"><joint name=\"j\" range=\"0 1\"/></body></body></worldbody>\n<equality>\n<joint joint1=\"k\" joint2=\"j\"/></equality></mujoco>";
     let e = error_of(eq);
-    assert!(e.contains("equality joint #0") && e.contains("line 3") && e.contains("unknown joint1 'k'"), "{e}");
+    assert!(
+        e.contains("equality joint #0") && e.contains("line 3") && e.contains("unknown joint1 'k'"),
+        "{e}"
+    );
     let poly = "<mujoco><worldbody><body name=\"palm\"><body name=\"f\"><joint name=\"j\"/></body><body name=\"g\"><joint name=\"k\"/></body></body></worldbody><equality><joint joint1=\"k\" joint2=\"j\" polycoef=\"0 1 0.5 0 0\"/></equality></mujoco>";
     assert!(error_of(poly).contains("only linear couplings"));
     let nan = "<mujoco><worldbody><body name=\"palm\"><body name=\"f\" pos=\"0 nan 0\"/></body></worldbody></mujoco>";
@@ -106,7 +151,10 @@ fn mjcf_errors_name_the_element_and_the_line() {
 /// digits MuJoCo writes.
 fn mujoco_written_matches_urdf(urdf: &str, mjcf: &str) {
     let a = orchard_model::urdf::load_urdf(&data(&format!("tests/data/urdf/{urdf}"))).unwrap();
-    let b = load_mjcf(&data(&format!("crates/orchard-model/tests/data/mjcf/{mjcf}"))).unwrap();
+    let b = load_mjcf(&data(&format!(
+        "crates/orchard-model/tests/data/mjcf/{mjcf}"
+    )))
+    .unwrap();
     assert_eq!(a.dof_names(), b.dof_names());
     for (la, lb) in a.joint_limits().iter().zip(b.joint_limits()) {
         assert!((la.lower - lb.lower).abs() < 1e-5 && (la.upper - lb.upper).abs() < 1e-5);
@@ -115,13 +163,20 @@ fn mujoco_written_matches_urdf(urdf: &str, mjcf: &str) {
     let (mut da, mut db) = (KinematicsData::new(&a), KinematicsData::new(&b));
     for _ in 0..20 {
         let q = JointVector::from_vec(
-            a.joint_limits().iter().map(|l| rng.random_range(l.lower..=l.upper)).collect(),
+            a.joint_limits()
+                .iter()
+                .map(|l| rng.random_range(l.lower..=l.upper))
+                .collect(),
         );
         forward_kinematics(&a, &mut da, &q);
         forward_kinematics(&b, &mut db, &q);
         for (i, link) in a.links().iter().enumerate() {
-            let j = b.link_id(&link.name).unwrap_or_else(|| panic!("link {} missing", link.name));
-            let gap = (da.hand_from_link[i].translation.vector - db.hand_from_link[j.0].translation.vector).amax();
+            let j = b
+                .link_id(&link.name)
+                .unwrap_or_else(|| panic!("link {} missing", link.name));
+            let gap = (da.hand_from_link[i].translation.vector
+                - db.hand_from_link[j.0].translation.vector)
+                .amax();
             assert!(gap < 2e-5, "{urdf}: link {} off by {gap:e}", link.name);
         }
     }
