@@ -9,7 +9,7 @@ use crate::error::BadInputExt;
 /// Which hand model to use.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ModelArgs {
-    /// Hand model file (.toml or .urdf); default: the built-in orchard hand.
+    /// Hand model file (.toml, .urdf, or MJCF .xml/.mjcf); default: the built-in orchard hand.
     #[arg(long, value_name = "FILE")]
     pub model: Option<PathBuf>,
 }

@@ -389,7 +389,7 @@ fn load_model_dispatches_on_extension() {
     let e = load_model(&bad).unwrap_err().to_string();
     assert!(e.starts_with(&bad.display().to_string()), "{e}");
     // Unknown extension.
-    let e = load_model(&dir.join("hand.xml")).unwrap_err();
+    let e = load_model(&dir.join("hand.sdf")).unwrap_err();
     assert!(matches!(e, ModelError::UnknownFormat { .. }));
     // Missing file: an Io error, not a panic.
     let e = load_model(&dir.join("missing.toml")).unwrap_err();

@@ -223,13 +223,8 @@ fn read_defaults(node: Node, parent: Option<&str>, classes: &mut HashMap<String,
     let name = node
         .attribute("class")
         .map(str::to_string)
-        .unwrap_or_else(|| {
-            if parent.is_none() {
-                "main".into()
-            } else {
-                "main".into()
-            }
-        });
+        // MuJoCo's top default is `main`; nested ones must be named.
+        .unwrap_or_else(|| "main".into());
     let mut values: HashMap<String, HashMap<String, String>> = HashMap::new();
     for c in elements(node) {
         if c.tag_name().name() == "default" {
@@ -240,7 +235,6 @@ fn read_defaults(node: Node, parent: Option<&str>, classes: &mut HashMap<String,
             m.insert(a.name().to_string(), a.value().to_string());
         }
     }
-    // Actuator shortcuts share the `general` attributes; record them under their own tags.
     classes.insert(
         name.clone(),
         Class {
