@@ -6,6 +6,7 @@ use crate::output::OutputMode;
 
 pub mod demo;
 pub mod experiments;
+pub mod export;
 pub mod fk;
 pub mod gestures;
 pub mod grasp;
@@ -60,6 +61,8 @@ pub enum Command {
     /// The 3-D viewer: the hand (at rest, at --config, or holding --gesture on --object) in a
     /// self-contained web page, served on 127.0.0.1 or written with --out FILE.html.
     View(view::ViewArgs),
+    /// A hand model as URDF or MJCF, or a MuJoCo scene of a planned grasp (--gesture, --object).
+    Export(export::ExportArgs),
 }
 
 /// The command-line parser: [`Cli`] with every option that takes a value accepting a negative
@@ -96,5 +99,6 @@ pub fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Objects(a) => objects::run(a, out),
         Command::Gestures(a) => gestures::run(a, out),
         Command::View(a) => view::run(a, out),
+        Command::Export(a) => export::run(a, out),
     }
 }
