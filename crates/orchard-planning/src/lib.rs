@@ -36,6 +36,7 @@
 //! # Ok::<(), PlanningError>(())
 //! ```
 
+pub mod batch;
 pub mod closing;
 pub mod error;
 pub mod fingertip_analysis;

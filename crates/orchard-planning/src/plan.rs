@@ -333,7 +333,9 @@ fn better(a: &Evaluation, b: &Evaluation) -> bool {
     a.tie > b.tie
 }
 
-fn offset_pose(nominal: &Isometry3<f64>, o: &Vector6<f64>) -> Isometry3<f64> {
+/// `nominal` moved by the offset `o` (translation m, then rotation vector rad; both in H, the
+/// rotation about the object's centre).
+pub(crate) fn offset_pose(nominal: &Isometry3<f64>, o: &Vector6<f64>) -> Isometry3<f64> {
     let rot = UnitQuaternion::from_scaled_axis(Vector3::new(o[3], o[4], o[5]));
     let t = nominal.translation.vector + Vector3::new(o[0], o[1], o[2]);
     Isometry3::from_parts(Translation3::from(t), rot * nominal.rotation)

@@ -4,6 +4,7 @@ use clap::{CommandFactory, Parser, Subcommand};
 
 use crate::output::OutputMode;
 
+pub mod batch;
 pub mod demo;
 pub mod fk;
 pub mod gestures;
@@ -52,6 +53,9 @@ pub enum Command {
     Objects(objects::ObjectsArgs),
     /// The orchard gestures (13, paper Figure 1 reconstructed) and the Table 2 groups.
     Gestures(gestures::GesturesArgs),
+    /// Batch evaluation: objects x gestures x sampled placements, in parallel, into CSV or
+    /// JSON lines (resumable; `--shard i/n` for one share of the grid).
+    Batch(batch::BatchArgs),
 }
 
 /// The command-line parser: [`Cli`] with every option that takes a value accepting a negative
@@ -86,5 +90,6 @@ pub fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Grasp(a) => grasp::run(a, out),
         Command::Objects(a) => objects::run(a, out),
         Command::Gestures(a) => gestures::run(a, out),
+        Command::Batch(a) => batch::run(a, out),
     }
 }

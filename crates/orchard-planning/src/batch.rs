@@ -1,0 +1,704 @@
+//! Batch evaluation: a grid of objects x gestures x sampled placements, each cell one call of
+//! [`crate::plan::plan_grasp`] at one fixed placement (no search), in parallel with rayon.
+//!
+//! # The grid ([`BatchSpec`])
+//! Cells are numbered in the order object (outer), gesture, pose (inner). Pose 0 is the
+//! gesture's nominal placement ([`crate::gesture_plan::plan_target`]); pose `k >= 1` is that
+//! placement offset by the `k`-th point of the scrambled Halton sequence of
+//! [`crate::search::halton_offset`] for the seed, within `[-offset_range_m, offset_range_m]` per
+//! axis of H (translation) and `[-rotation_range_rad, rotation_range_rad]` (rotation vector in
+//! H about the object's centre; zero for a sphere) of [`PlanOptions`]. The same seed gives the
+//! same cells and the same rows, whatever the thread count or the sharding.
+//!
+//! # Shards
+//! Shard `i/n` holds the cells whose index is `i` modulo `n` ([`Shard`]); the `n` shards of a
+//! grid partition it, so merging their rows in cell order gives the unsharded batch.
+//!
+//! # Output ([`run_batch`])
+//! One row ([`BatchRow`]) per cell, as CSV (`.csv`) or JSON lines (`.jsonl`/`.ndjson`) chosen by
+//! the extension, appended in chunks so that an interrupted run keeps what it finished. A rerun
+//! on the same file skips the cells whose rows are already there (keyed by object, gesture and
+//! pose; a cut-off last line is dropped first).
+//!
+//! Units SI: N, Pa, s; offsets in m and rad, frame H.
+
+use std::collections::HashSet;
+use std::fs::{File, OpenOptions};
+use std::io::{BufRead, BufReader, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use nalgebra::Vector6;
+use orchard_geometry::GeometryModel;
+use orchard_model::HandModel;
+use orchard_object::{Object, Shape};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::gesture::{GestureLibrary, ResolvedGesture};
+use crate::gesture_plan::plan_target;
+use crate::plan::{offset_pose, plan_grasp, GraspPlan, PlanOptions};
+use crate::search::{halton_offset, SearchOptions};
+use crate::PlanningError;
+
+/// Shard `index` of `count` (0-based): the cells whose index is `index` modulo `count`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Shard {
+    index: usize,
+    count: usize,
+}
+
+impl Shard {
+    /// The whole grid.
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// Shard `index` of `count`; errors unless `count >= 1` and `index < count`.
+    pub fn new(index: usize, count: usize) -> Result<Self, PlanningError> {
+        if count == 0 || index >= count {
+            return Err(PlanningError::invalid(
+                "shard",
+                format!("shard {index}/{count}: need count >= 1 and 0 <= index < count"),
+            ));
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// Parses `i/n` (e.g. `0/4`).
+    pub fn parse(text: &str) -> Result<Self, PlanningError> {
+        let bad = || {
+            PlanningError::invalid(
+                "shard",
+                format!("'{text}': expected i/n with 0 <= i < n, e.g. 0/4"),
+            )
+        };
+        let (i, n) = text.split_once('/').ok_or_else(bad)?;
+        let i = i.trim().parse().map_err(|_| bad())?;
+        let n = n.trim().parse().map_err(|_| bad())?;
+        Shard::new(i, n).map_err(|_| bad())
+    }
+
+    pub fn index(&self) -> usize {
+        self.index
+    }
+
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// Whether grid cell `cell` belongs to this shard.
+    pub fn holds(&self, cell: usize) -> bool {
+        cell % self.count == self.index
+    }
+}
+
+/// What to evaluate.
+#[derive(Clone, Debug)]
+pub struct BatchSpec {
+    pub objects: Vec<Object>,
+    /// Gesture names of the library.
+    pub gestures: Vec<String>,
+    /// Poses per object and gesture (pose 0 is the nominal placement), >= 1.
+    pub poses: usize,
+    /// Seed of the pose sampling.
+    pub seed: u64,
+    pub shard: Shard,
+    /// Planner settings; the search is switched off (one placement per cell).
+    pub options: PlanOptions,
+}
+
+/// One cell of the grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BatchCell {
+    /// Index in the whole grid.
+    pub cell: usize,
+    pub object: usize,
+    pub gesture: usize,
+    pub pose: usize,
+    /// Offset from the nominal placement: translation (m, H) then rotation vector (rad, H).
+    pub offset_h: Vector6<f64>,
+}
+
+/// One evaluated cell. Every field but `elapsed_s` is deterministic for the seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BatchRow {
+    pub cell: usize,
+    pub object: String,
+    pub gesture: String,
+    pub pose: usize,
+    pub offset_x_m: f64,
+    pub offset_y_m: f64,
+    pub offset_z_m: f64,
+    pub rotation_x_rad: f64,
+    pub rotation_y_rad: f64,
+    pub rotation_z_rad: f64,
+    /// The plan status name (`stable`, `unreachable`, ...), or `error` for bad input.
+    pub status: String,
+    /// Why, when not stable.
+    pub reason: Option<String>,
+    pub contacts: usize,
+    pub force_closure: Option<bool>,
+    /// Closure margin (fraction of the total normal force).
+    pub closure_margin: Option<f64>,
+    pub epsilon_l1: Option<f64>,
+    /// Least cone margin of the held grip over the dynamic-test cases, N.
+    pub dynamic_margin: Option<f64>,
+    /// Static grip under the weight: total and largest contact normal force, N.
+    pub total_normal_force: Option<f64>,
+    pub max_normal_force: Option<f64>,
+    /// Largest Hertz peak pressure of the static grip, Pa.
+    pub peak_pressure: Option<f64>,
+    /// Wall time of the cell, s (not deterministic).
+    pub elapsed_s: f64,
+}
+
+impl BatchRow {
+    /// The resume key.
+    pub fn key(&self) -> (String, String, usize) {
+        (self.object.clone(), self.gesture.clone(), self.pose)
+    }
+
+    /// The same row with the timing zeroed (for comparing runs).
+    pub fn without_timing(&self) -> BatchRow {
+        BatchRow {
+            elapsed_s: 0.0,
+            ..self.clone()
+        }
+    }
+}
+
+/// The output format, by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BatchFormat {
+    Csv,
+    JsonLines,
+}
+
+impl BatchFormat {
+    /// `.csv` or `.jsonl`/`.ndjson`; anything else is an error naming the path.
+    pub fn from_path(path: &Path) -> Result<Self, PlanningError> {
+        match path.extension().and_then(|e| e.to_str()) {
+            Some("csv") => Ok(BatchFormat::Csv),
+            Some("jsonl") | Some("ndjson") => Ok(BatchFormat::JsonLines),
+            _ => Err(PlanningError::invalid(
+                "out",
+                format!(
+                    "{}: unknown output format (use .csv or .jsonl; Parquet is not supported)",
+                    path.display()
+                ),
+            )),
+        }
+    }
+}
+
+/// What [`run_batch`] did.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BatchSummary {
+    pub out: PathBuf,
+    pub format: BatchFormat,
+    /// Cells of the shard.
+    pub cells: usize,
+    /// Of them, already in the output (skipped).
+    pub skipped: usize,
+    /// Evaluated now.
+    pub evaluated: usize,
+    /// Of those, stable.
+    pub stable: usize,
+    pub elapsed_s: f64,
+    /// Evaluated cells per second of wall time.
+    pub rate_per_s: f64,
+}
+
+/// The gestures of `library` named by `names`, or all of them for `["all"]`.
+pub fn gesture_names(library: &GestureLibrary, names: &[String]) -> Result<Vec<String>, PlanningError> {
+    if names.len() == 1 && names[0] == "all" {
+        return Ok(library
+            .gestures()
+            .iter()
+            .map(|g| g.name().to_string())
+            .collect());
+    }
+    for n in names {
+        library
+            .gesture(n)
+            .map_err(|e| PlanningError::invalid("gestures", e.to_string()))?;
+    }
+    Ok(names.to_vec())
+}
+
+fn validate(spec: &BatchSpec) -> Result<(), PlanningError> {
+    if spec.objects.is_empty() {
+        return Err(PlanningError::invalid("objects", "no objects"));
+    }
+    if spec.gestures.is_empty() {
+        return Err(PlanningError::invalid("gestures", "no gestures"));
+    }
+    if spec.poses == 0 {
+        return Err(PlanningError::invalid("poses", "need at least 1 pose"));
+    }
+    let r = spec.options.offset_range_m;
+    let a = spec.options.rotation_range_rad;
+    if !(r.is_finite() && r >= 0.0 && a.is_finite() && a >= 0.0) {
+        return Err(PlanningError::invalid(
+            "options.offset_range_m/rotation_range_rad",
+            "must be finite and >= 0",
+        ));
+    }
+    Ok(())
+}
+
+/// The cells of the spec's shard, in grid order (see the module docs).
+pub fn batch_cells(spec: &BatchSpec) -> Result<Vec<BatchCell>, PlanningError> {
+    validate(spec)?;
+    let r = spec.options.offset_range_m;
+    let mut cells = Vec::new();
+    let per_object = spec.gestures.len() * spec.poses;
+    for (oi, object) in spec.objects.iter().enumerate() {
+        let symmetric = matches!(object.shape(), Some(Shape::Sphere { .. }));
+        let a = if symmetric {
+            0.0
+        } else {
+            spec.options.rotation_range_rad
+        };
+        let range = Vector6::new(r, r, r, a, a, a);
+        for gi in 0..spec.gestures.len() {
+            for pose in 0..spec.poses {
+                let cell = oi * per_object + gi * spec.poses + pose;
+                if !spec.shard.holds(cell) {
+                    continue;
+                }
+                let offset_h = if pose == 0 {
+                    Vector6::zeros()
+                } else {
+                    halton_offset(pose as u64, spec.seed, &range)
+                };
+                cells.push(BatchCell {
+                    cell,
+                    object: oi,
+                    gesture: gi,
+                    pose,
+                    offset_h,
+                });
+            }
+        }
+    }
+    Ok(cells)
+}
+
+fn row_of(cell: &BatchCell, object: &str, gesture: &str, elapsed_s: f64) -> BatchRow {
+    let o = &cell.offset_h;
+    BatchRow {
+        cell: cell.cell,
+        object: object.to_string(),
+        gesture: gesture.to_string(),
+        pose: cell.pose,
+        offset_x_m: o[0],
+        offset_y_m: o[1],
+        offset_z_m: o[2],
+        rotation_x_rad: o[3],
+        rotation_y_rad: o[4],
+        rotation_z_rad: o[5],
+        status: "error".into(),
+        reason: None,
+        contacts: 0,
+        force_closure: None,
+        closure_margin: None,
+        epsilon_l1: None,
+        dynamic_margin: None,
+        total_normal_force: None,
+        max_normal_force: None,
+        peak_pressure: None,
+        elapsed_s,
+    }
+}
+
+fn fill(row: &mut BatchRow, plan: &GraspPlan) {
+    row.status = plan.status.name().to_string();
+    row.reason = (!plan.status.is_stable()).then(|| plan.status.to_string());
+    row.contacts = plan.contacts.len();
+    row.force_closure = plan.force_closure;
+    row.epsilon_l1 = plan.epsilon_l1;
+    row.dynamic_margin = plan.dynamic_margin;
+    row.closure_margin = plan.analysis.as_ref().and_then(|a| a.margin);
+    let forces: Vec<f64> = plan.contacts.iter().filter_map(|c| c.normal_force).collect();
+    if !forces.is_empty() {
+        row.total_normal_force = Some(forces.iter().sum());
+        row.max_normal_force = forces.iter().copied().reduce(f64::max);
+    }
+    row.peak_pressure = plan
+        .contacts
+        .iter()
+        .filter_map(|c| c.peak_pressure)
+        .reduce(f64::max);
+}
+
+/// The resolved gestures and the hand geometry, shared by every cell.
+pub struct BatchContext<'a> {
+    model: &'a HandModel,
+    geometry: GeometryModel,
+    gestures: Vec<ResolvedGesture>,
+    spec: &'a BatchSpec,
+    options: PlanOptions,
+}
+
+impl<'a> BatchContext<'a> {
+    /// Resolves the spec's gestures for `model`; unknown gestures are errors.
+    pub fn new(
+        model: &'a HandModel,
+        library: &GestureLibrary,
+        spec: &'a BatchSpec,
+    ) -> Result<Self, PlanningError> {
+        validate(spec)?;
+        let geometry = GeometryModel::from_hand(model)
+            .map_err(|e| PlanningError::invalid("model.collision", e.to_string()))?;
+        let gestures = spec
+            .gestures
+            .iter()
+            .map(|name| {
+                library
+                    .gesture(name)
+                    .and_then(|g| g.validate_for(model))
+                    .map_err(|e| PlanningError::invalid("gestures", e.to_string()))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let options = PlanOptions {
+            search: SearchOptions {
+                samples: 0,
+                refine_rounds: 0,
+                seed: spec.seed,
+            },
+            ..spec.options.clone()
+        };
+        options.analysis.validate().map_err(PlanningError::Grasp)?;
+        Ok(BatchContext {
+            model,
+            geometry,
+            gestures,
+            spec,
+            options,
+        })
+    }
+
+    /// Evaluates one cell. Bad input of one object (no shape, no mass, unknown material) is a
+    /// row with status `error` and the message as its reason.
+    pub fn evaluate(&self, cell: &BatchCell) -> BatchRow {
+        let start = Instant::now();
+        let object = &self.spec.objects[cell.object];
+        let gesture = &self.gestures[cell.gesture];
+        let mut row = row_of(
+            cell,
+            object.name(),
+            gesture.gesture().name(),
+            0.0,
+        );
+        let result = plan_target(gesture, object).and_then(|mut target| {
+            target.nominal_hand_from_object =
+                offset_pose(&target.nominal_hand_from_object, &cell.offset_h);
+            plan_grasp(self.model, &self.geometry, &target, object, &self.options)
+        });
+        match result {
+            Ok(plan) => fill(&mut row, &plan),
+            Err(e) => row.reason = Some(e.to_string()),
+        }
+        row.elapsed_s = start.elapsed().as_secs_f64();
+        row
+    }
+
+    /// Evaluates cells in parallel, rows in the cells' order.
+    pub fn evaluate_all(&self, cells: &[BatchCell]) -> Vec<BatchRow> {
+        cells.par_iter().map(|c| self.evaluate(c)).collect()
+    }
+}
+
+/// Evaluates the spec's shard in memory (no file), rows in grid order.
+pub fn batch_rows(
+    model: &HandModel,
+    library: &GestureLibrary,
+    spec: &BatchSpec,
+) -> Result<Vec<BatchRow>, PlanningError> {
+    let ctx = BatchContext::new(model, library, spec)?;
+    Ok(ctx.evaluate_all(&batch_cells(spec)?))
+}
+
+const COLUMNS: [&str; 21] = [
+    "cell",
+    "object",
+    "gesture",
+    "pose",
+    "offset_x_m",
+    "offset_y_m",
+    "offset_z_m",
+    "rotation_x_rad",
+    "rotation_y_rad",
+    "rotation_z_rad",
+    "status",
+    "reason",
+    "contacts",
+    "force_closure",
+    "closure_margin",
+    "epsilon_l1",
+    "dynamic_margin",
+    "total_normal_force",
+    "max_normal_force",
+    "peak_pressure",
+    "elapsed_s",
+];
+
+fn csv_field(s: &str) -> String {
+    let s = s.replace(['\n', '\r'], " ");
+    if s.contains([',', '"']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s
+    }
+}
+
+fn num(x: Option<f64>) -> String {
+    x.map_or_else(String::new, |v| format!("{v:e}"))
+}
+
+fn csv_line(r: &BatchRow) -> String {
+    let fields = [
+        r.cell.to_string(),
+        csv_field(&r.object),
+        csv_field(&r.gesture),
+        r.pose.to_string(),
+        format!("{:e}", r.offset_x_m),
+        format!("{:e}", r.offset_y_m),
+        format!("{:e}", r.offset_z_m),
+        format!("{:e}", r.rotation_x_rad),
+        format!("{:e}", r.rotation_y_rad),
+        format!("{:e}", r.rotation_z_rad),
+        csv_field(&r.status),
+        r.reason.as_deref().map_or_else(String::new, csv_field),
+        r.contacts.to_string(),
+        r.force_closure.map_or_else(String::new, |b| b.to_string()),
+        num(r.closure_margin),
+        num(r.epsilon_l1),
+        num(r.dynamic_margin),
+        num(r.total_normal_force),
+        num(r.max_normal_force),
+        num(r.peak_pressure),
+        format!("{:e}", r.elapsed_s),
+    ];
+    fields.join(",")
+}
+
+/// Splits one CSV line (quoted fields with doubled quotes; no newlines inside fields).
+fn csv_split(line: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut field = String::new();
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                field.push('"');
+                chars.next();
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => out.push(std::mem::take(&mut field)),
+            (c, _) => field.push(c),
+        }
+    }
+    out.push(field);
+    out
+}
+
+fn io_error(path: &Path, e: impl std::fmt::Display) -> PlanningError {
+    PlanningError::invalid("out", format!("{}: {e}", path.display()))
+}
+
+/// The keys (object, gesture, pose) of the complete rows already in `path` (none if it does
+/// not exist). A last line without its newline (a cut-off write) is removed from the file.
+pub fn existing_keys(
+    path: &Path,
+    format: BatchFormat,
+) -> Result<HashSet<(String, String, usize)>, PlanningError> {
+    let mut keys = HashSet::new();
+    if !path.exists() {
+        return Ok(keys);
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| io_error(path, e))?;
+    let complete = match text.rfind('\n') {
+        Some(i) => i + 1,
+        None => 0,
+    };
+    if complete < text.len() {
+        let f = OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(|e| io_error(path, e))?;
+        f.set_len(complete as u64).map_err(|e| io_error(path, e))?;
+    }
+    for (n, line) in BufReader::new(&text.as_bytes()[..complete]).lines().enumerate() {
+        let line = line.map_err(|e| io_error(path, e))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let bad = |what: &str| io_error(path, format!("line {}: {what}", n + 1));
+        match format {
+            BatchFormat::JsonLines => {
+                let row: BatchRow =
+                    serde_json::from_str(&line).map_err(|e| bad(&e.to_string()))?;
+                keys.insert(row.key());
+            }
+            BatchFormat::Csv => {
+                let f = csv_split(&line);
+                if n == 0 {
+                    if f != COLUMNS {
+                        return Err(bad("not a batch CSV header"));
+                    }
+                    continue;
+                }
+                if f.len() != COLUMNS.len() {
+                    return Err(bad("wrong number of fields"));
+                }
+                let pose = f[3].parse().map_err(|_| bad("pose is not an integer"))?;
+                keys.insert((f[1].clone(), f[2].clone(), pose));
+            }
+        }
+    }
+    Ok(keys)
+}
+
+/// Runs the spec's shard into `out` (CSV or JSON lines by extension), skipping the cells whose
+/// rows are already there; `progress(done, total)` is called after each chunk (total: the
+/// cells to evaluate now).
+pub fn run_batch(
+    model: &HandModel,
+    library: &GestureLibrary,
+    spec: &BatchSpec,
+    out: &Path,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<BatchSummary, PlanningError> {
+    let start = Instant::now();
+    let format = BatchFormat::from_path(out)?;
+    let ctx = BatchContext::new(model, library, spec)?;
+    let cells = batch_cells(spec)?;
+    let done = existing_keys(out, format)?;
+    let todo: Vec<BatchCell> = cells
+        .iter()
+        .filter(|c| {
+            let key = (
+                spec.objects[c.object].name().to_string(),
+                spec.gestures[c.gesture].clone(),
+                c.pose,
+            );
+            !done.contains(&key)
+        })
+        .cloned()
+        .collect();
+    let fresh = !out.exists() || std::fs::metadata(out).map(|m| m.len() == 0).unwrap_or(true);
+    let mut file: File = OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(out)
+        .map_err(|e| io_error(out, e))?;
+    if fresh && format == BatchFormat::Csv {
+        writeln!(file, "{}", COLUMNS.join(",")).map_err(|e| io_error(out, e))?;
+    }
+    let chunk = (rayon::current_num_threads() * 8).max(8);
+    let mut evaluated = 0;
+    let mut stable = 0;
+    progress(0, todo.len());
+    for part in todo.chunks(chunk) {
+        let rows = ctx.evaluate_all(part);
+        let mut text = String::new();
+        for r in &rows {
+            stable += usize::from(r.status == "stable");
+            match format {
+                BatchFormat::Csv => text.push_str(&csv_line(r)),
+                BatchFormat::JsonLines => text.push_str(
+                    &serde_json::to_string(r).map_err(|e| io_error(out, e))?,
+                ),
+            }
+            text.push('\n');
+        }
+        file.write_all(text.as_bytes())
+            .and_then(|_| file.flush())
+            .map_err(|e| io_error(out, e))?;
+        evaluated += rows.len();
+        progress(evaluated, todo.len());
+    }
+    let elapsed_s = start.elapsed().as_secs_f64();
+    Ok(BatchSummary {
+        out: out.to_path_buf(),
+        format,
+        cells: cells.len(),
+        skipped: cells.len() - todo.len(),
+        evaluated,
+        stable,
+        elapsed_s,
+        rate_per_s: if elapsed_s > 0.0 {
+            evaluated as f64 / elapsed_s
+        } else {
+            0.0
+        },
+    })
+}
+
+/// Writes `rows` to `path` (CSV or JSON lines by extension), replacing the file: the writer of
+/// merged shards.
+pub fn write_batch_rows(path: &Path, rows: &[BatchRow]) -> Result<(), PlanningError> {
+    let format = BatchFormat::from_path(path)?;
+    let mut text = String::new();
+    if format == BatchFormat::Csv {
+        text.push_str(&COLUMNS.join(","));
+        text.push('\n');
+    }
+    for r in rows {
+        match format {
+            BatchFormat::Csv => text.push_str(&csv_line(r)),
+            BatchFormat::JsonLines => {
+                text.push_str(&serde_json::to_string(r).map_err(|e| io_error(path, e))?)
+            }
+        }
+        text.push('\n');
+    }
+    std::fs::write(path, text).map_err(|e| io_error(path, e))
+}
+
+/// Reads the rows of a batch output file (CSV or JSON lines by extension), in file order.
+pub fn read_batch_rows(path: &Path) -> Result<Vec<BatchRow>, PlanningError> {
+    let format = BatchFormat::from_path(path)?;
+    let text = std::fs::read_to_string(path).map_err(|e| io_error(path, e))?;
+    let mut rows = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        if line.trim().is_empty() || (format == BatchFormat::Csv && n == 0) {
+            continue;
+        }
+        let bad = |what: String| io_error(path, format!("line {}: {what}", n + 1));
+        let row = match format {
+            BatchFormat::JsonLines => serde_json::from_str(line).map_err(|e| bad(e.to_string()))?,
+            BatchFormat::Csv => {
+                let f = csv_split(line);
+                if f.len() != COLUMNS.len() {
+                    return Err(bad("wrong number of fields".into()));
+                }
+                let obj: serde_json::Map<String, serde_json::Value> = COLUMNS
+                    .iter()
+                    .zip(&f)
+                    .map(|(k, v)| (k.to_string(), csv_value(k, v)))
+                    .collect();
+                serde_json::from_value(serde_json::Value::Object(obj))
+                    .map_err(|e| bad(e.to_string()))?
+            }
+        };
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+fn csv_value(column: &str, v: &str) -> serde_json::Value {
+    use serde_json::Value;
+    match column {
+        "object" | "gesture" | "status" => Value::String(v.to_string()),
+        "reason" if v.is_empty() => Value::Null,
+        "reason" => Value::String(v.to_string()),
+        _ if v.is_empty() => Value::Null,
+        "force_closure" => Value::Bool(v == "true"),
+        "cell" | "pose" | "contacts" => v.parse::<u64>().map_or(Value::Null, Value::from),
+        _ => v.parse::<f64>().map_or(Value::Null, Value::from),
+    }
+}

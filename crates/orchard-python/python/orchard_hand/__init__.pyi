@@ -1,0 +1,93 @@
+"""Type stubs of orchard_hand. Units SI (m, rad, N, N m, Pa, kg, s); poses and Jacobians in the
+hand frame H of the model (origin at the middle finger's base joint, x along the fingers, palm
+facing -y_H). Result dicts carry the field names of the CLI's ``--json`` output."""
+
+import os
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
+
+import numpy as np
+
+PathLike = Union[str, os.PathLike[str]]
+
+class OrchardError(Exception):
+    """Base class of the errors of orchard_hand."""
+
+class InputError(ValueError):
+    """Bad input (unreadable or invalid file, unknown name, value out of range); the message
+    names the file or field, as the CLI's does."""
+
+class Model:
+    """A hand model (immutable)."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def nq(self) -> int:
+        """Number of joint coordinates (rad for revolute, m for prismatic joints)."""
+    @property
+    def joint_names(self) -> List[str]:
+        """Names of the entries of q, in order."""
+    @property
+    def link_names(self) -> List[str]:
+        """Link names in model order (the keys of fk)."""
+    @property
+    def actuator_names(self) -> List[str]: ...
+    def fk(self, q: Sequence[float]) -> Dict[str, np.ndarray]:
+        """Link name -> pose of the link frame in H, a (4, 4) homogeneous matrix (m)."""
+    def fk_batch(self, qs: np.ndarray) -> Dict[str, np.ndarray]:
+        """fk of every row of qs (N, nq): link name -> (N, 4, 4)."""
+    def jacobian(
+        self, q: Sequence[float], link: str, point_link: Sequence[float] = ...
+    ) -> np.ndarray:
+        """(6, nq): rows 0-2 the velocity (m/s) of the point point_link (m, link frame) of
+        link, rows 3-5 the link's angular velocity (rad/s), both in H, per unit joint speed."""
+
+def builtin_hand() -> Model:
+    """The built-in 14-DOF orchard hand."""
+
+def load_model(path: PathLike) -> Model:
+    """A hand model from a .toml or .urdf file (InputError on bad files)."""
+
+def analyze_grasp(grasp: Union[Dict[str, Any], PathLike]) -> Dict[str, Any]:
+    """The grasp analysis of a grasp in the grasp JSON format (dict or path), as
+    ``orchard-hand grasp analyze FILE --json`` prints it (SI; contacts in the object frame O)."""
+
+def objects(path: Optional[PathLike] = None) -> List[Dict[str, Any]]:
+    """Object summaries (``orchard-hand objects --json``)."""
+
+def gestures(path: Optional[PathLike] = None) -> List[Dict[str, Any]]:
+    """The gestures (``orchard-hand gestures --json``)."""
+
+def plan_gesture(
+    gesture: str,
+    object: str,
+    model: Optional[Model] = None,
+    objects: Optional[PathLike] = None,
+    gestures: Optional[PathLike] = None,
+    seed: int = 0,
+) -> Dict[str, Any]:
+    """Grasp synthesis: the plan with its status (positions in H, m; forces N; pressures Pa)."""
+
+def batch_rows(
+    objects: Optional[PathLike] = None,
+    gestures: Union[str, Iterable[str]] = "all",
+    poses: int = 1,
+    seed: int = 0,
+    shard: str = "0/1",
+    model: Optional[Model] = None,
+) -> List[Dict[str, Any]]:
+    """Rows of the batch grid object x gesture x pose (offsets in m and rad, H; forces N;
+    peak_pressure Pa; elapsed_s s), in cell order."""
+
+def batch(
+    out: PathLike,
+    objects: Optional[PathLike] = None,
+    gestures: Union[str, Iterable[str]] = "all",
+    poses: int = 1,
+    seed: int = 0,
+    shard: str = "0/1",
+    model: Optional[Model] = None,
+) -> Dict[str, Any]:
+    """The batch into out (.csv or .jsonl), resumable; the summary."""
+
+def read_batch(path: PathLike) -> List[Dict[str, Any]]:
+    """Rows of a batch output file."""

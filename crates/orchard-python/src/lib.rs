@@ -1,0 +1,350 @@
+//! The native part of the Python package `orchard_hand` (PyO3, abi3).
+//!
+//! A thin layer over the libraries: every function converts its arguments, calls one library
+//! function with the GIL released, and hands the library's own serde output to Python as JSON
+//! text (the pure-Python wrapper in `python/orchard_hand` turns it into dicts and numpy arrays),
+//! so the field names and values are exactly those of the CLI's `--json`. Bad input raises
+//! `InputError` (a `ValueError`) with the library's located message.
+//!
+//! Frames and units: SI; link poses in the hand frame H; Jacobian rows `[v; w]` in H.
+
+use std::path::PathBuf;
+
+use nalgebra::{Matrix6xX, Point3};
+use orchard_grasp::analysis::{analyze_grasp, AnalysisOptions};
+use orchard_grasp::GraspProblem;
+use orchard_kinematics::{compute_joint_jacobians, forward_kinematics, point_jacobian, KinematicsData};
+use orchard_model::{HandModel, JointVector};
+use orchard_object::Object;
+use orchard_planning::batch::{self, BatchSpec, Shard};
+use orchard_planning::gesture::GestureLibrary;
+use orchard_planning::gesture_plan::plan_gesture;
+use orchard_planning::plan::PlanOptions;
+use pyo3::create_exception;
+use pyo3::exceptions::{PyException, PyValueError};
+use pyo3::prelude::*;
+
+create_exception!(
+    _native,
+    OrchardError,
+    PyException,
+    "Base class of the errors of orchard_hand."
+);
+create_exception!(
+    _native,
+    InputError,
+    PyValueError,
+    "Bad input: an unreadable or invalid file, an unknown name, a value out of range. The message names the file or field."
+);
+
+fn input_error(e: impl std::fmt::Display) -> PyErr {
+    InputError::new_err(e.to_string())
+}
+
+fn json<T: serde::Serialize>(value: &T) -> PyResult<String> {
+    serde_json::to_string(value).map_err(|e| OrchardError::new_err(e.to_string()))
+}
+
+/// A hand model (immutable).
+#[pyclass(frozen, module = "orchard_hand._native")]
+struct Model {
+    model: HandModel,
+}
+
+impl Model {
+    fn joints(&self, q: Vec<f64>) -> PyResult<JointVector> {
+        let nq = self.model.dof_count();
+        if q.len() != nq {
+            return Err(input_error(format!(
+                "q: {} values for {nq} joints (model '{}')",
+                q.len(),
+                self.model.name()
+            )));
+        }
+        if let Some(i) = q.iter().position(|x| !x.is_finite()) {
+            return Err(input_error(format!("q[{i}]: not finite")));
+        }
+        Ok(JointVector::from_vec(q))
+    }
+}
+
+#[pymethods]
+impl Model {
+    /// Model name.
+    #[getter]
+    fn name(&self) -> String {
+        self.model.name().to_string()
+    }
+
+    /// Number of joint coordinates (degrees of freedom).
+    #[getter]
+    fn nq(&self) -> usize {
+        self.model.dof_count()
+    }
+
+    /// Names of the joints of q, in order.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.model
+            .dofs()
+            .iter()
+            .map(|j| self.model.joints()[j.0].name.clone())
+            .collect()
+    }
+
+    /// Link names, in model order (the keys of fk).
+    #[getter]
+    fn link_names(&self) -> Vec<String> {
+        self.model.links().iter().map(|l| l.name.clone()).collect()
+    }
+
+    /// Actuator names, in order.
+    #[getter]
+    fn actuator_names(&self) -> Vec<String> {
+        self.model
+            .actuators()
+            .iter()
+            .map(|a| a.name.clone())
+            .collect()
+    }
+
+    /// Link poses in H for joint positions q (rad or m): link name -> row-major 4x4.
+    fn fk(&self, py: Python<'_>, q: Vec<f64>) -> PyResult<Vec<(String, Vec<f64>)>> {
+        let q = self.joints(q)?;
+        let model = &self.model;
+        Ok(py.allow_threads(|| {
+            let mut data = KinematicsData::new(model);
+            forward_kinematics(model, &mut data, &q);
+            model
+                .links()
+                .iter()
+                .zip(&data.hand_from_link)
+                .map(|(l, pose)| {
+                    let m = pose.to_homogeneous();
+                    let rows: Vec<f64> = (0..4)
+                        .flat_map(|r| (0..4).map(move |c| (r, c)))
+                        .map(|(r, c)| m[(r, c)])
+                        .collect();
+                    (l.name.clone(), rows)
+                })
+                .collect()
+        }))
+    }
+
+    /// The 6 x nq Jacobian (rows: linear velocity then angular velocity, both in H) of the point
+    /// `point_link` (m, in the link's frame) of `link` at q.
+    #[pyo3(signature = (q, link, point_link=(0.0, 0.0, 0.0)))]
+    fn jacobian(&self, q: Vec<f64>, link: &str, point_link: (f64, f64, f64)) -> PyResult<Vec<f64>> {
+        let q = self.joints(q)?;
+        let model = &self.model;
+        let id = model
+            .link_id(link)
+            .ok_or_else(|| input_error(format!("link: unknown link '{link}'")))?;
+        let mut data = KinematicsData::new(model);
+        compute_joint_jacobians(model, &mut data, &q);
+        let mut jac = Matrix6xX::zeros(model.dof_count());
+        let p = Point3::new(point_link.0, point_link.1, point_link.2);
+        point_jacobian(model, &data, id, &p, &mut jac).map_err(input_error)?;
+        Ok((0..6)
+            .flat_map(|r| (0..jac.ncols()).map(move |c| (r, c)))
+            .map(|(r, c)| jac[(r, c)])
+            .collect())
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Model(name={:?}, nq={}, links={})",
+            self.model.name(),
+            self.model.dof_count(),
+            self.model.links().len()
+        )
+    }
+}
+
+/// The built-in orchard hand.
+#[pyfunction]
+fn builtin_hand() -> Model {
+    Model {
+        model: orchard_model::builtin::orchard_hand(),
+    }
+}
+
+/// A hand model from a `.toml` or `.urdf` file.
+#[pyfunction]
+fn load_model(path: PathBuf) -> PyResult<Model> {
+    orchard_model::load_model(&path)
+        .map(|model| Model { model })
+        .map_err(input_error)
+}
+
+fn model_or_builtin(model: Option<&Model>) -> HandModel {
+    model.map_or_else(orchard_model::builtin::orchard_hand, |m| m.model.clone())
+}
+
+/// `orchard_grasp::analysis::analyze_grasp` with the default options on a grasp given as JSON
+/// text (`text`) or a file (`path`); the report as JSON text.
+#[pyfunction]
+#[pyo3(signature = (text=None, path=None))]
+fn analyze_grasp_json(py: Python<'_>, text: Option<String>, path: Option<PathBuf>) -> PyResult<String> {
+    let problem = match (text, path) {
+        (Some(t), None) => GraspProblem::from_json_str(&t),
+        (None, Some(p)) => GraspProblem::from_path(&p),
+        _ => return Err(input_error("grasp: give exactly one of text and path")),
+    }
+    .map_err(input_error)?;
+    let report = py
+        .allow_threads(|| analyze_grasp(&problem, &AnalysisOptions::default()))
+        .map_err(input_error)?;
+    json(&report)
+}
+
+fn objects_of(path: Option<PathBuf>) -> PyResult<Vec<Object>> {
+    match path {
+        Some(p) => orchard_object::load_objects(&p).map_err(input_error),
+        None => Ok(orchard_object::builtin_objects()),
+    }
+}
+
+fn library_of(path: Option<PathBuf>) -> PyResult<GestureLibrary> {
+    match path {
+        Some(p) => GestureLibrary::load(&p).map_err(input_error),
+        None => Ok(GestureLibrary::builtin()),
+    }
+}
+
+/// Summaries of the objects of a file (default: the built-in `data/objects.toml`), JSON text.
+#[pyfunction]
+#[pyo3(signature = (path=None))]
+fn objects_json(path: Option<PathBuf>) -> PyResult<String> {
+    json(&orchard_object::object_summaries(path.as_deref()).map_err(input_error)?)
+}
+
+/// The gestures of a file (default: the built-in `data/gestures.toml`), JSON text.
+#[pyfunction]
+#[pyo3(signature = (path=None))]
+fn gestures_json(path: Option<PathBuf>) -> PyResult<String> {
+    json(&library_of(path)?.gestures())
+}
+
+/// `orchard_planning::gesture_plan::plan_gesture`: a named gesture on a named object with the
+/// default planner settings (search seed `seed`); the plan as JSON text.
+#[pyfunction]
+#[pyo3(signature = (gesture, object, model=None, objects=None, gestures=None, seed=0))]
+fn plan_gesture_json(
+    py: Python<'_>,
+    gesture: &str,
+    object: &str,
+    model: Option<&Model>,
+    objects: Option<PathBuf>,
+    gestures: Option<PathBuf>,
+    seed: u64,
+) -> PyResult<String> {
+    let model = model_or_builtin(model);
+    let objects = objects_of(objects)?;
+    let library = library_of(gestures)?;
+    let object = orchard_object::find_object(&objects, object).map_err(input_error)?;
+    let mut options = PlanOptions::default();
+    options.search.seed = seed;
+    let plan = py
+        .allow_threads(|| plan_gesture(&model, &library, gesture, object, &options))
+        .map_err(input_error)?;
+    json(&plan)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn spec_of(
+    library: &GestureLibrary,
+    objects: Option<PathBuf>,
+    gesture_names: Vec<String>,
+    poses: usize,
+    seed: u64,
+    shard: &str,
+) -> PyResult<BatchSpec> {
+    Ok(BatchSpec {
+        objects: objects_of(objects)?,
+        gestures: batch::gesture_names(library, &gesture_names).map_err(input_error)?,
+        poses,
+        seed,
+        shard: Shard::parse(shard).map_err(input_error)?,
+        options: PlanOptions::default(),
+    })
+}
+
+/// `orchard_planning::batch::batch_rows`: the rows of a batch (in memory), JSON text.
+#[pyfunction]
+#[pyo3(signature = (objects=None, gestures=vec!["all".to_string()], poses=1, seed=0, shard="0/1", model=None, gesture_file=None))]
+#[allow(clippy::too_many_arguments)]
+fn batch_rows_json(
+    py: Python<'_>,
+    objects: Option<PathBuf>,
+    gestures: Vec<String>,
+    poses: usize,
+    seed: u64,
+    shard: &str,
+    model: Option<&Model>,
+    gesture_file: Option<PathBuf>,
+) -> PyResult<String> {
+    let model = model_or_builtin(model);
+    let library = library_of(gesture_file)?;
+    let spec = spec_of(&library, objects, gestures, poses, seed, shard)?;
+    let rows = py
+        .allow_threads(|| batch::batch_rows(&model, &library, &spec))
+        .map_err(input_error)?;
+    json(&rows)
+}
+
+/// `orchard_planning::batch::run_batch`: a batch into a CSV or JSON-lines file (resumable); the
+/// summary as JSON text.
+#[pyfunction]
+#[pyo3(signature = (out, objects=None, gestures=vec!["all".to_string()], poses=1, seed=0, shard="0/1", model=None, gesture_file=None))]
+#[allow(clippy::too_many_arguments)]
+fn run_batch_json(
+    py: Python<'_>,
+    out: PathBuf,
+    objects: Option<PathBuf>,
+    gestures: Vec<String>,
+    poses: usize,
+    seed: u64,
+    shard: &str,
+    model: Option<&Model>,
+    gesture_file: Option<PathBuf>,
+) -> PyResult<String> {
+    let model = model_or_builtin(model);
+    let library = library_of(gesture_file)?;
+    let spec = spec_of(&library, objects, gestures, poses, seed, shard)?;
+    let summary = py
+        .allow_threads(|| batch::run_batch(&model, &library, &spec, &out, |_, _| {}))
+        .map_err(input_error)?;
+    json(&summary)
+}
+
+/// Reads a batch output file (CSV or JSON lines), rows as JSON text.
+#[pyfunction]
+fn read_batch_json(path: PathBuf) -> PyResult<String> {
+    json(&batch::read_batch_rows(&path).map_err(input_error)?)
+}
+
+/// Writes rows (JSON text of a list of batch rows) to a CSV or JSON-lines file.
+#[pyfunction]
+fn write_batch_json(path: PathBuf, rows: &str) -> PyResult<()> {
+    let rows: Vec<batch::BatchRow> = serde_json::from_str(rows).map_err(input_error)?;
+    batch::write_batch_rows(&path, &rows).map_err(input_error)
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("OrchardError", m.py().get_type::<OrchardError>())?;
+    m.add("InputError", m.py().get_type::<InputError>())?;
+    m.add_class::<Model>()?;
+    m.add_function(wrap_pyfunction!(builtin_hand, m)?)?;
+    m.add_function(wrap_pyfunction!(load_model, m)?)?;
+    m.add_function(wrap_pyfunction!(analyze_grasp_json, m)?)?;
+    m.add_function(wrap_pyfunction!(objects_json, m)?)?;
+    m.add_function(wrap_pyfunction!(gestures_json, m)?)?;
+    m.add_function(wrap_pyfunction!(plan_gesture_json, m)?)?;
+    m.add_function(wrap_pyfunction!(batch_rows_json, m)?)?;
+    m.add_function(wrap_pyfunction!(run_batch_json, m)?)?;
+    m.add_function(wrap_pyfunction!(read_batch_json, m)?)?;
+    m.add_function(wrap_pyfunction!(write_batch_json, m)?)?;
+    Ok(())
+}
