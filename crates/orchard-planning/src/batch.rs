@@ -210,7 +210,10 @@ pub struct BatchSummary {
 }
 
 /// The gestures of `library` named by `names`, or all of them for `["all"]`.
-pub fn gesture_names(library: &GestureLibrary, names: &[String]) -> Result<Vec<String>, PlanningError> {
+pub fn gesture_names(
+    library: &GestureLibrary,
+    names: &[String],
+) -> Result<Vec<String>, PlanningError> {
     if names.len() == 1 && names[0] == "all" {
         return Ok(library
             .gestures()
@@ -320,7 +323,11 @@ fn fill(row: &mut BatchRow, plan: &GraspPlan) {
     row.epsilon_l1 = plan.epsilon_l1;
     row.dynamic_margin = plan.dynamic_margin;
     row.closure_margin = plan.analysis.as_ref().and_then(|a| a.margin);
-    let forces: Vec<f64> = plan.contacts.iter().filter_map(|c| c.normal_force).collect();
+    let forces: Vec<f64> = plan
+        .contacts
+        .iter()
+        .filter_map(|c| c.normal_force)
+        .collect();
     if !forces.is_empty() {
         row.total_normal_force = Some(forces.iter().sum());
         row.max_normal_force = forces.iter().copied().reduce(f64::max);
@@ -385,12 +392,7 @@ impl<'a> BatchContext<'a> {
         let start = Instant::now();
         let object = &self.spec.objects[cell.object];
         let gesture = &self.gestures[cell.gesture];
-        let mut row = row_of(
-            cell,
-            object.name(),
-            gesture.gesture().name(),
-            0.0,
-        );
+        let mut row = row_of(cell, object.name(), gesture.gesture().name(), 0.0);
         let result = plan_target(gesture, object).and_then(|mut target| {
             target.nominal_hand_from_object =
                 offset_pose(&target.nominal_hand_from_object, &cell.offset_h);
@@ -531,7 +533,10 @@ pub fn existing_keys(
             .map_err(|e| io_error(path, e))?;
         f.set_len(complete as u64).map_err(|e| io_error(path, e))?;
     }
-    for (n, line) in BufReader::new(&text.as_bytes()[..complete]).lines().enumerate() {
+    for (n, line) in BufReader::new(&text.as_bytes()[..complete])
+        .lines()
+        .enumerate()
+    {
         let line = line.map_err(|e| io_error(path, e))?;
         if line.trim().is_empty() {
             continue;
@@ -539,8 +544,7 @@ pub fn existing_keys(
         let bad = |what: &str| io_error(path, format!("line {}: {what}", n + 1));
         match format {
             BatchFormat::JsonLines => {
-                let row: BatchRow =
-                    serde_json::from_str(&line).map_err(|e| bad(&e.to_string()))?;
+                let row: BatchRow = serde_json::from_str(&line).map_err(|e| bad(&e.to_string()))?;
                 keys.insert(row.key());
             }
             BatchFormat::Csv => {
@@ -609,9 +613,9 @@ pub fn run_batch(
             stable += usize::from(r.status == "stable");
             match format {
                 BatchFormat::Csv => text.push_str(&csv_line(r)),
-                BatchFormat::JsonLines => text.push_str(
-                    &serde_json::to_string(r).map_err(|e| io_error(out, e))?,
-                ),
+                BatchFormat::JsonLines => {
+                    text.push_str(&serde_json::to_string(r).map_err(|e| io_error(out, e))?)
+                }
             }
             text.push('\n');
         }

@@ -90,8 +90,7 @@ fn the_same_seed_gives_the_same_cells_and_another_seed_other_poses() {
 }
 
 #[test]
-fn merged_shards_equal_the_single_batch_row_for_row_and_pose_zero_is_the_planner_without_search()
-{
+fn merged_shards_equal_the_single_batch_row_for_row_and_pose_zero_is_the_planner_without_search() {
     let model = orchard_hand();
     let library = GestureLibrary::builtin();
     let mut s = spec(2, 5, Shard::ALL);
@@ -146,7 +145,10 @@ fn a_rerun_skips_the_rows_already_written_and_completes_a_cut_off_file() {
         let first = run_batch(&model, &library, &s, &out, |_, _| {}).unwrap();
         assert_eq!((first.cells, first.skipped, first.evaluated), (2, 0, 2));
         let rows = read_batch_rows(&out).unwrap();
-        assert_eq!(untimed(&rows), untimed(&batch_rows(&model, &library, &s).unwrap()));
+        assert_eq!(
+            untimed(&rows),
+            untimed(&batch_rows(&model, &library, &s).unwrap())
+        );
         let again = run_batch(&model, &library, &s, &out, |_, _| {}).unwrap();
         assert_eq!((again.skipped, again.evaluated), (2, 0));
         assert_eq!(read_batch_rows(&out).unwrap(), rows);
@@ -196,7 +198,10 @@ fn rows_written_as_csv_or_json_lines_read_back_unchanged() {
     for name in ["w.csv", "w.jsonl"] {
         let p = temp(name);
         write_batch_rows(&p, &[row.clone(), other.clone()]).unwrap();
-        assert_eq!(read_batch_rows(&p).unwrap(), vec![row.clone(), other.clone()]);
+        assert_eq!(
+            read_batch_rows(&p).unwrap(),
+            vec![row.clone(), other.clone()]
+        );
     }
 }
 
@@ -217,8 +222,14 @@ fn bad_shards_gestures_and_formats_are_errors_that_name_the_field() {
         .to_string();
     assert!(e.starts_with("out:"), "{e}");
     let mut s = spec(0, 0, Shard::ALL);
-    assert!(batch_cells(&s).unwrap_err().to_string().starts_with("poses:"));
+    assert!(batch_cells(&s)
+        .unwrap_err()
+        .to_string()
+        .starts_with("poses:"));
     s.poses = 1;
     s.gestures.clear();
-    assert!(batch_cells(&s).unwrap_err().to_string().starts_with("gestures:"));
+    assert!(batch_cells(&s)
+        .unwrap_err()
+        .to_string()
+        .starts_with("gestures:"));
 }

@@ -13,7 +13,9 @@ use std::path::PathBuf;
 use nalgebra::{Matrix6xX, Point3};
 use orchard_grasp::analysis::{analyze_grasp, AnalysisOptions};
 use orchard_grasp::GraspProblem;
-use orchard_kinematics::{compute_joint_jacobians, forward_kinematics, point_jacobian, KinematicsData};
+use orchard_kinematics::{
+    compute_joint_jacobians, forward_kinematics, point_jacobian, KinematicsData,
+};
 use orchard_model::{HandModel, JointVector};
 use orchard_object::Object;
 use orchard_planning::batch::{self, BatchSpec, Shard};
@@ -185,7 +187,11 @@ fn model_or_builtin(model: Option<&Model>) -> HandModel {
 /// text (`text`) or a file (`path`); the report as JSON text.
 #[pyfunction]
 #[pyo3(signature = (text=None, path=None))]
-fn analyze_grasp_json(py: Python<'_>, text: Option<String>, path: Option<PathBuf>) -> PyResult<String> {
+fn analyze_grasp_json(
+    py: Python<'_>,
+    text: Option<String>,
+    path: Option<PathBuf>,
+) -> PyResult<String> {
     let problem = match (text, path) {
         (Some(t), None) => GraspProblem::from_json_str(&t),
         (None, Some(p)) => GraspProblem::from_path(&p),

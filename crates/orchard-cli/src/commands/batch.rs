@@ -44,7 +44,11 @@ pub fn run(args: &BatchArgs, out: OutputMode) -> anyhow::Result<()> {
         Some(p) => orchard_object::load_objects(p).map_err(bad_input)?,
         None => orchard_object::builtin_objects(),
     };
-    let names: Vec<String> = args.gestures.split(',').map(|s| s.trim().to_string()).collect();
+    let names: Vec<String> = args
+        .gestures
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .collect();
     let spec = BatchSpec {
         objects,
         gestures: gesture_names(&library, &names).map_err(bad_input)?,
