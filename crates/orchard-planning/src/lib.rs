@@ -39,6 +39,7 @@
 //! # Ok::<(), PlanningError>(())
 //! ```
 
+pub mod batch;
 pub mod closing;
 pub mod error;
 pub mod fingertip_analysis;

@@ -4,6 +4,7 @@ use clap::{CommandFactory, Parser, Subcommand};
 
 use crate::output::OutputMode;
 
+pub mod batch;
 pub mod demo;
 pub mod experiments;
 pub mod export;
@@ -63,6 +64,9 @@ pub enum Command {
     View(view::ViewArgs),
     /// A hand model as URDF or MJCF, or a MuJoCo scene of a planned grasp (--gesture, --object).
     Export(export::ExportArgs),
+    /// Batch evaluation: objects x gestures x sampled placements, in parallel, into CSV or
+    /// JSON lines (resumable; `--shard i/n` for one share of the grid).
+    Batch(batch::BatchArgs),
 }
 
 /// The command-line parser: [`Cli`] with every option that takes a value accepting a negative
@@ -100,5 +104,6 @@ pub fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Gestures(a) => gestures::run(a, out),
         Command::View(a) => view::run(a, out),
         Command::Export(a) => export::run(a, out),
+        Command::Batch(a) => batch::run(a, out),
     }
 }
