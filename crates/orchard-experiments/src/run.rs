@@ -1,8 +1,8 @@
 //! The main job: every experiment of the paper's sections 3 and 5 in simulation, one report.
 //!
 //! [`run_experiments`] runs, in order: the Kapandji test and the fingertip workspaces
-//! (`orchard-kinematics`), Table 2 (today the plan status of each group from
-//! `orchard_planning::plan_table2`, one plan per group), Table 3 ([`crate::table3`]), the
+//! (`orchard-kinematics`), Table 2 ([`crate::table2::run_table2`]: one plan per group, then
+//! the seeded static-hold and dynamic-test trials), Table 3 ([`crate::table3`]), the
 //! graspable range ([`crate::range`]) and the joint-control responses ([`crate::control`]);
 //! with an output directory it writes `results.json` (the [`ExperimentsReport`], SI units),
 //! `report.md`, a self-contained `report.html` (figures inline as SVG) and every figure as SVG
@@ -13,6 +13,8 @@ use std::fmt::Display;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use crate::table2::{run_table2, Table2Options};
+use crate::trials::TrialOptions;
 use orchard_control::ControlParams;
 use orchard_kinematics::kapandji::{kapandji_test, KapandjiOptions, KapandjiReport};
 use orchard_kinematics::workspace::{
@@ -21,7 +23,6 @@ use orchard_kinematics::workspace::{
 use orchard_model::{ActuatorVector, HandModel};
 use orchard_object::Object;
 use orchard_planning::gesture::GestureLibrary;
-use orchard_planning::gesture_plan::plan_table2;
 use orchard_planning::plan::{GraspPlan, PlanOptions};
 use orchard_planning::range::RangeOptions;
 use serde::Serialize;
@@ -56,8 +57,7 @@ impl RunError {
 /// Settings of [`run_experiments`].
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ExperimentOptions {
-    /// Trials per Table 2 group (paper: 3). Recorded; today's Table 2 section makes one plan
-    /// per group.
+    /// Trials per Table 2 group (paper: 3; it replaces `table2.trials.trials`).
     pub trials: usize,
     /// Seed of every sampled quantity (placement search, sensor noise).
     pub seed: u64,
@@ -71,6 +71,9 @@ pub struct ExperimentOptions {
     pub plan: PlanOptions,
     pub range: RangeOptions,
     pub control: ControlOptions,
+    /// Settings of the Table 2 stability trials ([`crate::table2::run_table2`]; its plan
+    /// options, trial count and seed are replaced by `plan`, `trials` and `seed`).
+    pub table2: TrialOptions,
 }
 
 impl Default for ExperimentOptions {
@@ -84,6 +87,7 @@ impl Default for ExperimentOptions {
             plan: PlanOptions::default(),
             range: RangeOptions::default(),
             control: ControlOptions::default(),
+            table2: TrialOptions::default(),
         }
     }
 }
@@ -101,7 +105,10 @@ impl ExperimentOptions {
         control.step.steady_window_s = 0.2;
         control.durations.hold_s = 0.3;
         control.record_every = 10;
+        let mut table2 = TrialOptions::default();
+        table2.static_hold.duration_s = 2.0;
         ExperimentOptions {
+            table2,
             workspace_samples: 5_000,
             workspace_resolution_m: 0.004,
             range: RangeOptions {
@@ -245,6 +252,15 @@ fn control_plan<'a>(
     Ok(Some((plan, resolved.preshape().clone())))
 }
 
+/// The least cone margin over the dynamic tests of the trials that got that far, N.
+fn least_dynamic_margin(trials: &[crate::trials::Trial]) -> Option<f64> {
+    trials
+        .iter()
+        .filter_map(|t| t.dynamic.as_ref())
+        .flat_map(|d| d.directions.iter().filter_map(|r| r.least_cone_margin_n))
+        .reduce(f64::min)
+}
+
 fn write(path: &Path, text: &str) -> Result<(), RunError> {
     std::fs::write(path, text).map_err(|e| RunError::io(path, e))
 }
@@ -290,13 +306,33 @@ pub fn run_experiments(
         .map_err(RunError::input)?;
     timings.insert("workspace".to_string(), t.elapsed().as_secs_f64());
 
-    // Table 2: one plan per group.
+    // Table 2: one plan per group, then the stability trials (eq. 38).
     let t = Instant::now();
-    progress.stage("table 2", 1);
-    let t2 = plan_table2(model, &library, &objects, &plan_options).map_err(RunError::input)?;
-    progress.advance(1);
+    let groups = library.table2().len();
+    progress.stage("table 2", (groups * (1 + options.trials)) as u64);
+    let t2 = run_table2(
+        model,
+        &library,
+        &objects,
+        &ControlParams::builtin(),
+        &Table2Options {
+            plan: plan_options.clone(),
+            trials: TrialOptions {
+                trials: options.trials,
+                seed: options.seed,
+                ..options.table2.clone()
+            },
+        },
+        &|_, _| progress.advance(1),
+    )
+    .map_err(RunError::input)?;
     let table2 = Table2Section {
-        method: "one grasp plan per group (plan_table2): success_rate 1 when the plan is stable, 0 otherwise; the stability trials replace it".into(),
+        method: format!(
+            "one grasp plan per group, then {} seeded trials of the held grasp (placement, \
+             friction and mass perturbed): success = the {} s static hold and the 1.8 m/s² \
+             dynamic test both pass; success_rate = N_s / N (eq. 38)",
+            options.trials, options.table2.static_hold.duration_s
+        ),
         agreements: t2.agreements,
         groups: t2
             .groups
@@ -305,12 +341,12 @@ pub fn run_experiments(
                 group: g.group.clone(),
                 gesture: g.gesture.clone(),
                 object: g.object.clone(),
-                success_rate: if g.stable { 1.0 } else { 0.0 },
+                success_rate: g.success_rate,
                 paper_success_rate: g.paper_success_rate,
-                trials: 1,
-                failures: g.reason.iter().cloned().collect(),
-                status: g.status.clone(),
-                dynamic_margin: g.dynamic_margin,
+                trials: g.trials.len(),
+                failures: g.failures.clone(),
+                status: g.plan_status.clone(),
+                dynamic_margin: least_dynamic_margin(&g.trials),
                 agrees_with_paper: g.agrees_with_paper,
             })
             .collect(),

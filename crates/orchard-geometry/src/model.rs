@@ -105,7 +105,7 @@ pub struct GeometryObject {
     pub name: String,
     /// The link the primitive is fixed to.
     pub link: LinkId,
-    /// Index into `model.fingers`; `None` for the palm and other non-finger links.
+    /// Index into `model.fingers()`; `None` for the palm and other non-finger links.
     pub finger: Option<usize>,
     /// The part of the hand (see [`crate::segment`] and the pad rule above).
     pub segment: Segment,
@@ -327,7 +327,7 @@ impl GeometryModel {
     pub fn link_count(&self) -> usize {
         self.labels.len()
     }
-    /// The objects of finger `finger` (index into `model.fingers`), in index order.
+    /// The objects of finger `finger` (index into `model.fingers()`), in index order.
     pub fn finger_objects(&self, finger: usize) -> &[usize] {
         &self.finger_objects[finger]
     }

@@ -345,7 +345,7 @@ pub fn self_collisions(
 pub enum ObjectFilter {
     /// Every object of the hand.
     Hand,
-    /// The objects of one finger (index into `model.fingers`).
+    /// The objects of one finger (index into `model.fingers()`).
     Finger(usize),
     /// The objects off the fingers (the palm).
     Palm,

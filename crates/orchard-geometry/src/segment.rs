@@ -63,7 +63,7 @@ impl std::fmt::Display for Segment {
 /// Where a link sits in the hand.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct LinkLabel {
-    /// Index into `model.fingers`; `None` for the palm and other non-finger links.
+    /// Index into `model.fingers()`; `None` for the palm and other non-finger links.
     pub finger: Option<usize>,
     /// The segment by the chain-position rule of this module (never `Fingertip`: the pad is a
     /// part of a distal link's geometry, not a link).

@@ -256,7 +256,13 @@ fn check_model(path: &str, model: &ContactModel) -> Result<(), ProblemError> {
     }
     match *model {
         ContactModel::Soft { e_n, .. } => {
-            in_range(&field("torsional_friction"), e_n, PATCH_LENGTH_RANGE, " m")?;
+            // e_n may come from a patch radius in range (e_n = 3 pi a / 16), so its lower
+            // bound is the smallest radius's e_n.
+            let range = [
+                TORSION_LENGTH_PER_RADIUS * PATCH_LENGTH_RANGE[0],
+                PATCH_LENGTH_RANGE[1],
+            ];
+            in_range(&field("torsional_friction"), e_n, range, " m")?;
         }
         ContactModel::Patch {
             e_n,

@@ -20,7 +20,7 @@
 //! </robot>"#;
 //! let model = from_urdf_str(xml, ModelSource::Memory, None)?;
 //! assert_eq!((model.dof_count(), model.actuator_count()), (2, 1));
-//! assert_eq!(model.fingers.len(), 2); // two leaves below the branching palm, roles `Other`
+//! assert_eq!(model.fingers().len(), 2); // two leaves below the branching palm, roles `Other`
 //! # Ok::<(), orchard_model::ModelError>(())
 //! ```
 //!

@@ -1,6 +1,6 @@
 //! [`Gesture::validate_for`]: a gesture resolved against a hand model ([`ResolvedGesture`]).
 //!
-//! Resolution maps finger names to indices into `model.fingers` and actuator names to
+//! Resolution maps finger names to indices into `model.fingers()` and actuator names to
 //! [`ActuatorId`]s, and checks what needs the model: every finger of the hand has a role; the
 //! preshape and the rest posture together name every actuator once, the preshape's actuators
 //! being exactly those that drive a joint of an involved finger; every angle lies within its
@@ -19,7 +19,7 @@ use super::types::{ActuatorAngle, Gesture, GestureRole, Segment};
 /// Tolerance on limits, rad (angles are written in whole or tenth degrees).
 const LIMIT_TOL: f64 = 1e-9;
 
-/// A segment expected to touch: on a finger (index into `model.fingers`) or the palm.
+/// A segment expected to touch: on a finger (index into `model.fingers()`) or the palm.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub struct ExpectedSegment {
     /// `None` for the palm.
@@ -68,11 +68,11 @@ impl ResolvedGesture {
     pub fn synergy_joint_velocities(&self) -> &JointVector {
         &self.synergy_joints
     }
-    /// The role of each finger, indexed like `model.fingers`.
+    /// The role of each finger, indexed like `model.fingers()`.
     pub fn roles(&self) -> &[GestureRole] {
         &self.roles
     }
-    /// Indices into `model.fingers` of the involved fingers, in the model's finger order.
+    /// Indices into `model.fingers()` of the involved fingers, in the model's finger order.
     pub fn involved_fingers(&self) -> &[usize] {
         &self.involved_fingers
     }
@@ -88,7 +88,7 @@ impl ResolvedGesture {
 
 impl Gesture {
     /// Resolves and checks the gesture against `model`: finger names become indices into
-    /// `model.fingers` and every finger of the hand needs an entry; actuator names become
+    /// `model.fingers()` and every finger of the hand needs an entry; actuator names become
     /// [`ActuatorId`]s (a joint name is rejected with the actuator that drives it); the preshape
     /// and the rest posture together name every actuator once, the preshape's being exactly
     /// those that drive a joint of an involved finger; every angle lies within its actuator's
