@@ -87,12 +87,35 @@ pub fn check_poses(data: &KinematicsData) {
 }
 
 /// The first `NaN` or `inf` token of a `Debug` rendering (not part of a word such as
-/// `epsilon_linf` or `Infeasible`), with some context: a non-finite float in a report.
+/// `epsilon_linf` or `Infeasible`, nor inside a quoted string such as a contact name), with some
+/// context: a non-finite float in a report.
 pub fn non_finite_token(debug: &str) -> Option<String> {
-    let bytes = debug.as_bytes();
+    // String literals blanked byte for byte (offsets kept): `Debug` writes strings in double
+    // quotes with inner quotes and backslashes escaped.
+    let mut masked = debug.as_bytes().to_vec();
+    let (mut inside, mut escaped) = (false, false);
+    for b in masked.iter_mut() {
+        if inside {
+            let c = *b;
+            *b = b' ';
+            if escaped {
+                escaped = false;
+            } else if c == b'\\' {
+                escaped = true;
+            } else if c == b'"' {
+                inside = false;
+            }
+        } else if *b == b'"' {
+            inside = true;
+        } else if !b.is_ascii() {
+            *b = b'?';
+        }
+    }
+    let bytes = masked.as_slice();
+    let text = std::str::from_utf8(bytes).expect("the masked text is ASCII");
     for token in ["NaN", "inf"] {
         let mut from = 0;
-        while let Some(k) = debug[from..].find(token) {
+        while let Some(k) = text.get(from..).and_then(|t| t.find(token)) {
             let at = from + k;
             let word = |i: Option<usize>| {
                 i.and_then(|i| bytes.get(i))
