@@ -12,6 +12,7 @@ use clap::FromArgMatches;
 mod commands;
 mod error;
 mod joint_config;
+mod library_arg;
 mod model_arg;
 mod output;
 mod progress;

@@ -158,30 +158,39 @@ fn shape_proximity(
         Shape::Compound(parts) if parts.iter().all(|(_, p)| bounding_radius(p).is_some()) => {
             compound_of_primitives(hand, parts, hand_from_shape)
         }
-        Shape::Compound(parts) => {
-            let mut best: Option<Proximity> = None;
-            for (frame_from_part, part) in parts {
-                let p = shape_proximity(
-                    hand,
-                    part,
-                    &(hand_from_shape * frame_from_part),
-                    meshes,
-                    next,
-                );
-                if best.is_none_or(|b| p.distance < b.distance) {
-                    best = Some(p);
-                }
-            }
-            // An empty compound has no surface.
-            best.unwrap_or_else(|| {
-                Proximity::new(
-                    f64::INFINITY,
-                    Point3::from(hand_from_shape.translation.vector),
-                    Vector3::x(),
-                )
-            })
+        Shape::Compound(parts) => least_over_parts(hand, parts, hand_from_shape, meshes, next),
+    }
+}
+
+/// The least proximity over a compound's parts, in order (the first part among equal
+/// distances); an empty compound has no surface (infinite distance).
+fn least_over_parts(
+    hand: &Solid,
+    parts: &[(Isometry3<f64>, Shape)],
+    hand_from_shape: &Isometry3<f64>,
+    meshes: Option<&[PreparedMesh]>,
+    next: &mut usize,
+) -> Proximity {
+    let mut best: Option<Proximity> = None;
+    for (frame_from_part, part) in parts {
+        let p = shape_proximity(
+            hand,
+            part,
+            &(hand_from_shape * frame_from_part),
+            meshes,
+            next,
+        );
+        if best.is_none_or(|b| p.distance < b.distance) {
+            best = Some(p);
         }
     }
+    best.unwrap_or_else(|| {
+        Proximity::new(
+            f64::INFINITY,
+            Point3::from(hand_from_shape.translation.vector),
+            Vector3::x(),
+        )
+    })
 }
 
 /// The radius of a ball about the shape frame's origin holding a primitive shape (`None` for
@@ -239,26 +248,7 @@ fn compound_of_primitives(
 ) -> Proximity {
     const MAX_PARTS: usize = 32;
     if parts.is_empty() || parts.len() > MAX_PARTS {
-        let mut best: Option<Proximity> = None;
-        for (frame_from_part, part) in parts {
-            let p = shape_proximity(
-                hand,
-                part,
-                &(hand_from_shape * frame_from_part),
-                None,
-                &mut 0,
-            );
-            if best.is_none_or(|b| p.distance < b.distance) {
-                best = Some(p);
-            }
-        }
-        return best.unwrap_or_else(|| {
-            Proximity::new(
-                f64::INFINITY,
-                Point3::from(hand_from_shape.translation.vector),
-                Vector3::x(),
-            )
-        });
+        return least_over_parts(hand, parts, hand_from_shape, None, &mut 0);
     }
     let mut bounds = [(0.0f64, 0usize); MAX_PARTS];
     for (k, (frame_from_part, part)) in parts.iter().enumerate() {

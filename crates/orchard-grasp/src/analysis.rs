@@ -353,8 +353,9 @@ fn following(problem: &GraspProblem, limits: &ContactLimits) -> Vec<Option<Hertz
     }
 }
 
-/// `model`'s limits recomputed from the Hertz patch of `pair` at `force`.
-fn model_at(
+/// `model`'s limits recomputed from the Hertz patch of `pair` at `force` (also used by
+/// [`crate::compliant_grip`]).
+pub(crate) fn model_at(
     model: &ContactModel,
     pair: &HertzPair,
     force: f64,

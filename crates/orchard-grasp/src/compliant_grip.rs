@@ -39,7 +39,7 @@
 //! positive `du` moves an actuator the way the squeeze does.
 
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
-use orchard_contact::hertz::{contact_stiffness, patch_model_from_hertz, soft_model_from_hertz};
+use orchard_contact::hertz::contact_stiffness;
 use orchard_contact::{ContactModel, HertzPair};
 use serde::Serialize;
 
@@ -261,7 +261,7 @@ impl CompliantGrip {
                 if !(w[2] > 0.0 && w[2].is_finite()) {
                     return None;
                 }
-                let m = limits_at(model, pair, w[2]).unwrap_or(*model);
+                let m = crate::analysis::model_at(model, pair, w[2]).unwrap_or(*model);
                 Some(cone_margin(&m, &w))
             })
             .collect()
@@ -576,7 +576,7 @@ pub fn compliant_grip(
         }
         let f_n = wrench[2];
         let (margin, state) = if f_n > 0.0 {
-            let model = limits_at(&layout.models[i], &pairs[i], f_n)?;
+            let model = crate::analysis::model_at(&layout.models[i], &pairs[i], f_n)?;
             let margin = cone_margin(&model, &wrench);
             let state = if margin > 0.0 {
                 ContactState::Sticks
@@ -638,25 +638,6 @@ pub fn compliant_grip(
         models: layout.models,
         pairs,
     })
-}
-
-/// `model` with its torsion and rolling limits from the Hertz patch at `force`.
-fn limits_at(
-    model: &ContactModel,
-    pair: &HertzPair,
-    force: f64,
-) -> Result<ContactModel, GraspError> {
-    let patch = pair
-        .at_force(force)
-        .map_err(|e| GraspError::invalid("hertz", e.to_string()))?;
-    let m = match *model {
-        ContactModel::Soft { mu, .. } => soft_model_from_hertz(&patch, mu),
-        ContactModel::Patch {
-            mu, rolling_factor, ..
-        } => patch_model_from_hertz(&patch, mu, rolling_factor),
-        other => Ok(other),
-    };
-    m.map_err(|e| GraspError::invalid("contact limits", e.to_string()))
 }
 
 #[cfg(test)]

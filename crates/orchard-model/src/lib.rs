@@ -25,6 +25,7 @@ pub mod model_file;
 pub mod ranges;
 pub mod urdf;
 pub mod vectors;
+mod xml;
 
 pub use actuator_range::{
     feasible_actuator_range, feasible_actuator_ranges, representative_position,

@@ -353,12 +353,6 @@ impl ModelStamp {
     }
 }
 
-impl Default for ModelStamp {
-    fn default() -> Self {
-        ModelStamp::fresh()
-    }
-}
-
 impl PartialEq for ModelStamp {
     fn eq(&self, _: &Self) -> bool {
         true

@@ -8,9 +8,9 @@ use std::path::PathBuf;
 use orchard_export::mjcf::{to_mjcf, MjcfOptions};
 use orchard_export::scene::{gesture_scene, SceneOptions};
 use orchard_export::urdf::to_urdf;
-use orchard_planning::gesture::GestureLibrary;
 
 use crate::error::{bad_input, BadInputExt};
+use crate::library_arg::{gesture_library, object_library};
 use crate::model_arg::ModelArgs;
 use crate::output::{print_json, OutputMode};
 
@@ -51,14 +51,8 @@ pub fn run(args: &ExportArgs, out: OutputMode) -> anyhow::Result<()> {
             if args.format != Format::Mjcf {
                 return Err(bad_input("--gesture/--object: scenes are MJCF only"));
             }
-            let library = match &args.gestures {
-                None => GestureLibrary::builtin(),
-                Some(p) => GestureLibrary::load(p).bad_input()?,
-            };
-            let objects = match &args.object_file {
-                None => orchard_object::builtin_objects(),
-                Some(p) => orchard_object::load_objects(p).bad_input()?,
-            };
+            let library = gesture_library(args.gestures.as_deref())?;
+            let objects = object_library(args.object_file.as_deref())?;
             let object = orchard_object::find_object(&objects, object).bad_input()?;
             let scene = gesture_scene(&model, &library, gesture, object, &SceneOptions::default())
                 .bad_input()?;

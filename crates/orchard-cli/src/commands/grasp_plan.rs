@@ -7,11 +7,11 @@ use std::path::PathBuf;
 use orchard_figures::{grasp_figure, plan_scene, GraspFigureOptions};
 use orchard_geometry::GeometryModel;
 use orchard_object::Object;
-use orchard_planning::gesture::GestureLibrary;
 use orchard_planning::gesture_plan::{plan_gesture, plan_table2, Table2Report};
 use orchard_planning::plan::{GraspPlan, PlanOptions};
 
 use crate::error::{bad_input, BadInputExt};
+use crate::library_arg::{gesture_library, object_library};
 use crate::model_arg::ModelArgs;
 use crate::output::{fmt, print_json, print_text, OutputMode, Table};
 use crate::units::{MM_PER_M, MPA_PER_PA};
@@ -64,20 +64,6 @@ fn options(args: &PlanArgs) -> anyhow::Result<PlanOptions> {
         o.search.seed = s;
     }
     Ok(o)
-}
-
-fn library(args: &PlanArgs) -> anyhow::Result<GestureLibrary> {
-    match &args.gestures {
-        None => Ok(GestureLibrary::builtin()),
-        Some(p) => GestureLibrary::load(p).bad_input(),
-    }
-}
-
-fn objects(args: &PlanArgs) -> anyhow::Result<Vec<Object>> {
-    match &args.object_file {
-        None => Ok(orchard_object::builtin_objects()),
-        Some(p) => orchard_object::load_objects(p).bad_input(),
-    }
 }
 
 fn pick_object(args: &PlanArgs, objects: &[Object]) -> anyhow::Result<Object> {
@@ -194,9 +180,9 @@ pub fn render_table2(r: &Table2Report) -> String {
 
 pub fn run(args: &PlanArgs, out: OutputMode) -> anyhow::Result<()> {
     let model = args.model.load_quietly()?;
-    let lib = library(args)?;
+    let lib = gesture_library(args.gestures.as_deref())?;
     let opts = options(args)?;
-    let objects = objects(args)?;
+    let objects = object_library(args.object_file.as_deref())?;
     if args.table2 {
         let report = plan_table2(&model, &lib, &objects, &opts).bad_input()?;
         if args.out.is_some() {

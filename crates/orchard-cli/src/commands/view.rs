@@ -5,12 +5,12 @@
 use std::path::PathBuf;
 
 use orchard_kinematics::workspace::{Sampling, WorkspaceOptions};
-use orchard_planning::gesture::GestureLibrary;
 use orchard_planning::plan::PlanOptions;
 use orchard_viewer::{page_html, view_scene, Server, ViewContent, ViewRequest, ViewerError};
 
 use crate::error::{bad_input, BadInputExt};
 use crate::joint_config::read_joint_config;
+use crate::library_arg::{gesture_library, object_library};
 use crate::model_arg::ModelArgs;
 use crate::output::{print_json, OutputMode};
 
@@ -55,14 +55,8 @@ const DEFAULT_PORT: u16 = 8765;
 fn request(args: &ViewArgs, model: &orchard_model::HandModel) -> anyhow::Result<ViewRequest> {
     let content = match (&args.gesture, &args.config) {
         (Some(gesture), _) => {
-            let library = match &args.gestures {
-                None => GestureLibrary::builtin(),
-                Some(p) => GestureLibrary::load(p).bad_input()?,
-            };
-            let objects = match &args.object_file {
-                None => orchard_object::builtin_objects(),
-                Some(p) => orchard_object::load_objects(p).bad_input()?,
-            };
+            let library = gesture_library(args.gestures.as_deref())?;
+            let objects = object_library(args.object_file.as_deref())?;
             let name = args
                 .object
                 .as_deref()

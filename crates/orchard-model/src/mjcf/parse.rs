@@ -283,14 +283,7 @@ fn fixed_joint(name: String, origin: Isometry3<f64>) -> Joint {
 }
 
 pub(super) fn parse(text: &str, src: &str) -> Result<ModelParts, ModelError> {
-    let doc = Document::parse(text).map_err(|e| {
-        let pos = e.pos();
-        ModelError::syntax(
-            src,
-            "XML",
-            format!("malformed XML at line {}, column {}: {e}", pos.row, pos.col),
-        )
-    })?;
+    let doc = crate::xml::parse_document(text, src)?;
     let root = doc.root_element();
     let mut ctx = Ctx {
         src,

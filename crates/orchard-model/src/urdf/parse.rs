@@ -221,14 +221,7 @@ pub(super) fn parse(
     src: &str,
     base_dir: Option<&Path>,
 ) -> Result<ModelParts, ModelError> {
-    let doc = Document::parse(text).map_err(|e| {
-        let pos = e.pos();
-        ModelError::syntax(
-            src,
-            "XML",
-            format!("malformed XML at line {}, column {}: {e}", pos.row, pos.col),
-        )
-    })?;
+    let doc = crate::xml::parse_document(text, src)?;
     let ctx = Ctx { src, doc: &doc };
     let robot = doc.root_element();
     if robot.tag_name().name() != "robot" {
