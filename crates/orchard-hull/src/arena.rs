@@ -3,11 +3,15 @@
 //! During construction every facet is one record in each of two flat arrays (`u32` indices
 //! keep the store about half the size of `usize` fields):
 //!
-//! - `int` (`u32`, stride `3d + 2`): the `d` vertices, the `d` neighbours (`neighbours[i]` is
-//!   across the ridge opposite `vertices[i]`), the `d` new facets built on the facet's ridges
-//!   in the current step, the visit mark and the alive flag;
+//! - `int` (`u32`, stride `3d`): the `d` vertices, the `d` neighbours (`neighbours[i]` is
+//!   across the ridge opposite `vertices[i]`) and the `d` new facets built on the facet's
+//!   ridges in the current step;
 //! - `real` (`f64`, stride `d + 2`): the outward unit normal, the offset and the current apex's
-//!   distance above the facet.
+//!   distance above the facet;
+//!
+//! and one entry in each of two dense arrays, the visit mark and the alive flag, which the
+//! searches over neighbours read far more often than the records (a few bytes per facet, so
+//! they stay in the first-level cache).
 //!
 //! Dead slots are reused by new facets; the whole store goes back to a thread-local pool when a
 //! build ends, so repeated builds neither grow vectors nor touch fresh pages.
@@ -22,7 +26,7 @@ use super::HullError;
 pub(super) const NONE: u32 = u32::MAX;
 
 const fn int_stride(d: usize) -> usize {
-    3 * d + 2
+    3 * d
 }
 
 const fn real_stride(d: usize) -> usize {
@@ -63,6 +67,10 @@ pub(super) struct Arena {
     pub(super) dim: usize,
     int: Vec<u32>,
     real: Vec<f64>,
+    /// Per slot: the visit mark of the current step.
+    marks: Vec<u32>,
+    /// Per slot: whether the facet is alive.
+    live: Vec<bool>,
     /// Outside points of each facet slot.
     pub(super) outside: Vec<Vec<u32>>,
     free: Vec<u32>,
@@ -77,6 +85,8 @@ pub(super) struct Arena {
     /// Entries of `new_facets` on a horizon ridge without a clear margin (`build_cone`).
     ambiguous: Vec<u32>,
     pub(super) orphans: Vec<u32>,
+    /// Scratch of [`Self::assign_orphans`]: the new facets' normals and offsets, flat.
+    planes: Vec<f64>,
     /// Hidden facets to add to the visible set when a step is repaired.
     widen: Vec<u32>,
     /// Apexes whose step was rejected, to offer again when the loop runs dry.
@@ -90,9 +100,8 @@ pub(super) struct Arena {
     /// Most alive facets allowed ([`HullOptions::max_facets`](super::HullOptions)).
     pub(super) max_facets: usize,
     /// Ridge table of one step (open addressing; an entry is live when its generation is the
-    /// step's) and each new ridge's table position and code.
+    /// step's).
     ridges: Vec<RidgeEntry>,
-    ridge_pos: Vec<(u32, u32)>,
     ridge_gen: u32,
     /// Link new facets by the ridge walk only (tests compare the two ways).
     pub(super) force_walk: bool,
@@ -112,13 +121,13 @@ thread_local! {
 }
 
 /// A ridge shared by two new facets of a step: `key` packs its vertices other than the apex,
-/// ascending, in fields just wide enough for the point indices; `xor` is the xor of the two
-/// sharers' `facet << 3 | slot` codes; `meta` is `generation << 2 | seen` with `seen` (capped at
-/// 3) exactly two on a valid horizon.
+/// ascending, in fields just wide enough for the point indices; `first` is the first sharer's
+/// `facet << 3 | slot` code; `meta` is `generation << 2 | seen` with `seen` 1 until the second
+/// sharer links the pair, then 2.
 #[derive(Clone, Copy, Debug, Default)]
 struct RidgeEntry {
     key: u64,
-    xor: u32,
+    first: u32,
     meta: u32,
 }
 
@@ -142,6 +151,8 @@ impl Arena {
         a.log.clear();
         a.int.clear();
         a.real.clear();
+        a.marks.clear();
+        a.live.clear();
         a.outside.iter_mut().for_each(Vec::clear);
         a.free.clear();
         a.alive = 0;
@@ -177,8 +188,7 @@ impl Arena {
 
     #[inline]
     pub(super) fn alive(&self, f: usize) -> bool {
-        let d = self.dim;
-        self.int[f * int_stride(d) + 3 * d + 1] != 0
+        self.live[f]
     }
 
     #[inline]
@@ -240,12 +250,12 @@ impl Arena {
 
     #[inline]
     fn mark<const D: usize>(&self, f: usize) -> u32 {
-        self.int[f * int_stride(D) + 3 * D]
+        self.marks[f]
     }
 
     #[inline]
     fn set_mark<const D: usize>(&mut self, f: usize, m: u32) {
-        self.int[f * int_stride(D) + 3 * D] = m;
+        self.marks[f] = m;
     }
 
     #[inline]
@@ -352,6 +362,8 @@ impl Arena {
                 let id = self.slots();
                 self.int.resize((id + 1) * si, NONE);
                 self.real.resize((id + 1) * sr, 0.0);
+                self.marks.push(0);
+                self.live.push(true);
                 if self.outside.len() <= id {
                     self.outside.push(Vec::new());
                 }
@@ -361,8 +373,8 @@ impl Arena {
         let rec = &mut self.int[id * si..(id + 1) * si];
         rec[..D].copy_from_slice(verts);
         rec[D..3 * D].fill(NONE);
-        rec[3 * D] = 0;
-        rec[3 * D + 1] = 1;
+        self.marks[id] = 0;
+        self.live[id] = true;
         let rr = &mut self.real[id * sr..(id + 1) * sr];
         rr[..D].copy_from_slice(&normal);
         rr[D] = offset;
@@ -384,7 +396,8 @@ impl Arena {
         self.int.extend_from_slice(verts);
         self.int.extend_from_slice(neigh);
         self.int.extend(std::iter::repeat_n(NONE, d));
-        self.int.extend_from_slice(&[0, 1]);
+        self.marks.push(0);
+        self.live.push(true);
         self.real.extend_from_slice(normal);
         self.real.extend_from_slice(&[offset, 0.0]);
         if self.outside.len() <= id {
@@ -396,8 +409,7 @@ impl Arena {
     /// Kills facet `f` (its slot becomes reusable) and moves its outside points, other than
     /// those `skip` rejects, to `self.orphans`.
     pub(super) fn kill(&mut self, f: usize, skip: impl Fn(u32) -> bool) {
-        let d = self.dim;
-        self.int[f * int_stride(d) + 3 * d + 1] = 0;
+        self.live[f] = false;
         self.alive -= 1;
         let list = &mut self.outside[f];
         self.orphans.extend(list.drain(..).filter(|&i| !skip(i)));
@@ -432,25 +444,48 @@ impl Arena {
 
     /// Hands `self.orphans` to the first new facet each is strictly above (points above none
     /// are inside the new hull and dropped; those within the tolerance of a new facet are noted
-    /// as coplanar, to be checked again at the end).
+    /// as coplanar, to be checked again at the end). The new facets' hyperplanes are first
+    /// copied side by side (`planes`), so the scan over them for each orphan reads one
+    /// contiguous block; the distances are computed as in [`Self::dist_d`].
     pub(super) fn assign_orphans<const D: usize>(&mut self, pts: &[f64], tol: f64) {
+        if self.orphans.is_empty() {
+            return;
+        }
         let orphans = std::mem::take(&mut self.orphans);
+        let mut planes = std::mem::take(&mut self.planes);
+        planes.clear();
+        for &(nf, _, _) in &self.new_facets {
+            let r = nf as usize * real_stride(D);
+            planes.extend_from_slice(&self.real[r..r + D + 1]);
+        }
         for &i in &orphans {
+            let i = i as usize;
+            let x: &[f64; D] = pts[i * D..(i + 1) * D]
+                .try_into()
+                .expect("D point coordinates");
             let mut best = f64::NEG_INFINITY;
-            for k in 0..self.new_facets.len() {
-                let nf = self.new_facets[k].0 as usize;
-                let h = self.dist_d::<D>(pts, nf, i as usize);
+            let mut above = None;
+            for (k, plane) in planes.chunks_exact(D + 1).enumerate() {
+                let mut s = 0.0;
+                for j in 0..D {
+                    s += plane[j] * x[j];
+                }
+                let h = s - plane[D];
                 if h > tol {
-                    self.outside[nf].push(i);
-                    best = f64::INFINITY;
+                    above = Some(k);
                     break;
                 }
-                best = best.max(h);
+                if h > best {
+                    best = h;
+                }
             }
-            if best > -tol && best.is_finite() {
-                self.coplanar.push(i);
+            match above {
+                Some(k) => self.outside[self.new_facets[k].0 as usize].push(i as u32),
+                None if best > -tol && best.is_finite() => self.coplanar.push(i as u32),
+                None => {}
             }
         }
+        self.planes = planes;
         self.orphans = orphans;
         self.orphans.clear();
     }
@@ -497,9 +532,7 @@ impl Arena {
         }
         // Marks: `2 stamp + 1` visible in this step, `2 stamp` seen and hidden.
         if self.stamp >= (u32::MAX >> 1) - 1 {
-            for f in 0..self.slots() {
-                self.set_mark::<D>(f, 0);
-            }
+            self.marks.fill(0);
             self.stamp = 0;
         }
         self.stamp += 1;
@@ -763,7 +796,7 @@ impl Arena {
                 .position(|&x| x == nf)
                 .ok_or_else(|| topology("horizon facet lost its new neighbour"))?;
             self.set_neigh::<D>(g, slot, v);
-            self.int[nf as usize * int_stride(D) + 3 * D + 1] = 0;
+            self.live[nf as usize] = false;
             self.alive -= 1;
             self.created -= 1;
             self.free.push(nf);
@@ -775,19 +808,22 @@ impl Arena {
     /// Links the new facets of a step to each other by their shared ridges. The ridge of new
     /// facet F opposite slot t is the apex plus F's other vertices but the one at t; each such
     /// ridge is shared by exactly two new facets (every (d-3)-face of the horizon lies on two
-    /// horizon ridges), so a table keyed on the ridge's `d - 2` non-apex vertices, holding the
-    /// xor of the two sharers' codes, gives each side its partner in a second pass. Both passes
-    /// are nearly free of unpredictable branches (a sorting network, a sparse table), which
-    /// is what makes this faster than walking around the (d-3)-faces through visible facets.
+    /// horizon ridges), so a table keyed on the ridge's `d - 2` non-apex vertices links them in
+    /// one pass: the first sharer leaves its code in the entry, the second links both sides.
+    /// The horizon is a sphere exactly when no entry is met a third time and every entry was
+    /// met twice (`2 * matched` equals the number of ridges looked up). The pass is nearly free
+    /// of unpredictable branches (a sorting network on the `d - 1` horizon vertices, a sparse
+    /// table), which is what makes this faster than walking around the (d-3)-faces through
+    /// visible facets.
     fn link_by_ridge_table<const D: usize>(&mut self, bits: u32) -> bool {
         let per = D - 1;
-        let unique = self.new_facets.len() * per / 2 + 1;
-        let cap = (2 * unique).next_power_of_two().max(16);
+        let lookups = self.new_facets.len() * per;
+        let cap = (lookups + 2).next_power_of_two().max(16);
         if self.ridges.len() < cap {
             self.ridges.resize(cap, RidgeEntry::default());
         }
         // Only the first `cap` entries are used, so a small step stays in cache.
-        let mask = (cap - 1) as u64;
+        let mask = cap - 1;
         let shift = 64 - mask.count_ones();
         self.ridge_gen += 1;
         if self.ridge_gen >= 1 << 30 {
@@ -795,23 +831,25 @@ impl Arena {
             self.ridge_gen = 1;
         }
         let gen = self.ridge_gen;
-        let mut pos = std::mem::take(&mut self.ridge_pos);
-        pos.clear();
-        for k in 0..self.new_facets.len() {
-            let (f1, _, s) = self.new_facets[k];
+        let table = &mut self.ridges[..cap];
+        let int = &mut self.int;
+        let mut matched = 0usize;
+        let mut bad = false;
+        for &(f1, _, s) in &self.new_facets {
             let (f1, s) = (f1 as usize, s as usize);
-            // The horizon ridge's vertices as `vertex << 8 | slot`, sorted by a
-            // branch-free odd-even transposition network (the apex slot sorts last).
-            let fv = self.verts_d::<D>(f1);
-            let mut r = [u64::MAX; D];
+            // The horizon ridge's vertices as `vertex << 8 | slot` (the apex slot skipped,
+            // branch-free), sorted by an odd-even transposition network.
+            let base = f1 * int_stride(D);
+            let fv: [u32; D] = int[base..base + D].try_into().expect("D vertex slots");
+            let mut r = [0u64; D];
+            let mut c = 0;
             for (slot, &x) in fv.iter().enumerate() {
-                if slot != s {
-                    r[slot] = ((x as u64) << 8) | slot as u64;
-                }
+                r[c] = ((x as u64) << 8) | slot as u64;
+                c += usize::from(slot != s);
             }
-            for round in 0..D {
+            for round in 0..per {
                 let mut j = round & 1;
-                while j + 1 < D {
+                while j + 1 < per {
                     let (a, b) = (r[j], r[j + 1]);
                     r[j] = a.min(b);
                     r[j + 1] = a.max(b);
@@ -832,33 +870,35 @@ impl Arena {
                 // For skip = 0 the shift can reach 64, but then the prefix is 0.
                 let key = prefix[skip].wrapping_shl(bits * (per - 1 - skip) as u32) | suffix[skip];
                 let code = ((f1 as u32) << 3) | (r[skip] & 0xff) as u32;
-                let mut h = key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift;
+                let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift) as usize;
                 loop {
-                    let e = &mut self.ridges[h as usize];
-                    let fresh = e.meta >> 2 != gen;
-                    if fresh || e.key == key {
-                        let (xor, seen) = if fresh { (0, 0) } else { (e.xor, e.meta & 3) };
+                    let e = &mut table[h & mask];
+                    if e.meta >> 2 != gen {
                         *e = RidgeEntry {
                             key,
-                            xor: xor ^ code,
-                            meta: (gen << 2) | (seen + 1).min(3),
+                            first: code,
+                            meta: (gen << 2) | 1,
                         };
                         break;
                     }
-                    h = (h + 1) & mask;
+                    if e.key == key {
+                        if e.meta & 3 == 1 {
+                            let other = e.first;
+                            e.meta = (gen << 2) | 2;
+                            matched += 1;
+                            int[base + D + (code & 7) as usize] = other >> 3;
+                            int[(other >> 3) as usize * int_stride(D) + D + (other & 7) as usize] =
+                                code >> 3;
+                        } else {
+                            bad = true;
+                        }
+                        break;
+                    }
+                    h += 1;
                 }
-                pos.push((h as u32, code));
             }
         }
-        let mut bad = false;
-        for &(h, code) in &pos {
-            let e = self.ridges[h as usize];
-            bad |= e.meta & 3 != 2;
-            let partner = e.xor ^ code;
-            self.set_neigh::<D>((code >> 3) as usize, (code & 7) as usize, partner >> 3);
-        }
-        self.ridge_pos = pos;
-        !bad
+        !bad && 2 * matched == lookups
     }
 
     /// The quickhull loop: while some facet of `stack` has outside points, take its farthest
@@ -1057,6 +1097,8 @@ impl Arena {
                 self.int.copy_within(f * si..(f + 1) * si, w * si);
                 self.real.copy_within(f * sr..(f + 1) * sr, w * sr);
                 self.outside.swap(w, f);
+                self.marks[w] = self.marks[f];
+                self.live[w] = true;
             }
             for slot in 0..d {
                 let g = self.int[w * si + d + slot];
@@ -1067,6 +1109,8 @@ impl Arena {
         }
         self.int.truncate(next * si);
         self.real.truncate(next * sr);
+        self.marks.truncate(next);
+        self.live.truncate(next);
         self.free.clear();
     }
 }

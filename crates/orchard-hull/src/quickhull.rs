@@ -305,11 +305,14 @@ fn insert_beyond<P: AsRef<[f64]>>(
 }
 
 /// d+1 affinely independent points, greedily far apart: the extremes of the widest axis, then
-/// repeatedly the point farthest from the affine hull of those chosen (Gram-Schmidt residual).
+/// repeatedly the point farthest from the affine hull of those chosen (modified Gram-Schmidt
+/// residual). Each point's residual is kept and only the newest basis direction is projected
+/// out per round, so a round costs `O(n d)` (the same operations, in the same order, as
+/// projecting out every direction afresh).
 pub(super) fn initial_simplex(d: usize, pts: &[f64], tol: f64) -> Result<Vec<usize>, HullError> {
     let n = pts.len() / d;
     let p = |i: usize| &pts[i * d..(i + 1) * d];
-    let (mut best_axis, mut best_ext, mut i0, mut i1) = (0, -1.0, 0, 0);
+    let (mut best_ext, mut i0, mut i1) = (-1.0, 0, 0);
     for k in 0..d {
         let (mut lo, mut hi) = (0, 0);
         for i in 1..n {
@@ -322,47 +325,52 @@ pub(super) fn initial_simplex(d: usize, pts: &[f64], tol: f64) -> Result<Vec<usi
         }
         let ext = p(hi)[k] - p(lo)[k];
         if ext > best_ext {
-            (best_axis, best_ext, i0, i1) = (k, ext, lo, hi);
+            (best_ext, i0, i1) = (ext, lo, hi);
         }
     }
-    let _ = best_axis;
     if best_ext <= tol {
         return Err(HullError::Degenerate { rank: 0 });
     }
     let mut chosen = vec![i0, i1];
-    let origin = p(i0).to_vec();
-    let mut basis: Vec<Vec<f64>> = Vec::with_capacity(d);
-    let push_dir = |basis: &mut Vec<Vec<f64>>, mut v: Vec<f64>| {
+    // Residuals of every point from the affine hull of the chosen ones, flat.
+    let mut res: Vec<f64> = Vec::with_capacity(n * d);
+    for i in 0..n {
+        for k in 0..d {
+            res.push(p(i)[k] - p(i0)[k]);
+        }
+    }
+    // The new basis direction: the chosen point's offset from the first, orthogonalised
+    // against the basis so far (twice), normalised.
+    let mut basis: Vec<[f64; MAX_DIM]> = Vec::with_capacity(d);
+    let push_dir = |basis: &mut Vec<[f64; MAX_DIM]>, i: usize| {
+        let mut v = [0.0; MAX_DIM];
+        for (k, x) in v[..d].iter_mut().enumerate() {
+            *x = p(i)[k] - p(i0)[k];
+        }
         for _ in 0..2 {
             for b in basis.iter() {
-                let c = dot(&v, b);
+                let c = dot(&v[..d], &b[..d]);
                 for k in 0..d {
                     v[k] -= c * b[k];
                 }
             }
         }
-        let nv = dot(&v, &v).sqrt();
-        for x in v.iter_mut() {
+        let nv = dot(&v[..d], &v[..d]).sqrt();
+        for x in v[..d].iter_mut() {
             *x /= nv;
         }
         basis.push(v);
     };
-    let diff = |i: usize| -> Vec<f64> { (0..d).map(|k| p(i)[k] - origin[k]).collect() };
-    push_dir(&mut basis, diff(i1));
-    let mut r = vec![0.0; d];
+    push_dir(&mut basis, i1);
     while chosen.len() < d + 1 {
+        let b = basis[basis.len() - 1];
         let (mut best, mut best_dist) = (usize::MAX, -1.0);
-        for i in 0..n {
+        for (i, r) in res.chunks_exact_mut(d).enumerate() {
+            let c = dot(r, &b[..d]);
             for k in 0..d {
-                r[k] = p(i)[k] - origin[k];
+                r[k] -= c * b[k];
             }
-            for b in &basis {
-                let c = dot(&r, b);
-                for k in 0..d {
-                    r[k] -= c * b[k];
-                }
-            }
-            let dist = dot(&r, &r).sqrt();
+            let dist = dot(r, r).sqrt();
             if dist > best_dist {
                 best_dist = dist;
                 best = i;
@@ -374,7 +382,7 @@ pub(super) fn initial_simplex(d: usize, pts: &[f64], tol: f64) -> Result<Vec<usi
             });
         }
         chosen.push(best);
-        push_dir(&mut basis, diff(best));
+        push_dir(&mut basis, best);
     }
     Ok(chosen)
 }
@@ -681,6 +689,119 @@ mod tests {
             (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         (0..n).map(|_| (0..d).map(|_| rnd()).collect()).collect()
+    }
+
+    /// The greedy simplex computed the direct way: every point's residual recomputed from
+    /// scratch against the whole basis each round (the reference for [`initial_simplex`]).
+    fn initial_simplex_from_scratch(d: usize, pts: &[f64], tol: f64) -> Option<Vec<usize>> {
+        let n = pts.len() / d;
+        let p = |i: usize| &pts[i * d..(i + 1) * d];
+        let (mut best_ext, mut i0, mut i1) = (-1.0, 0, 0);
+        for k in 0..d {
+            let (mut lo, mut hi) = (0, 0);
+            for i in 1..n {
+                if p(i)[k] < p(lo)[k] {
+                    lo = i;
+                }
+                if p(i)[k] > p(hi)[k] {
+                    hi = i;
+                }
+            }
+            if p(hi)[k] - p(lo)[k] > best_ext {
+                (best_ext, i0, i1) = (p(hi)[k] - p(lo)[k], lo, hi);
+            }
+        }
+        if best_ext <= tol {
+            return None;
+        }
+        let mut chosen = vec![i0, i1];
+        let diff = |i: usize| -> Vec<f64> { (0..d).map(|k| p(i)[k] - p(i0)[k]).collect() };
+        let mut basis: Vec<Vec<f64>> = Vec::new();
+        let push_dir = |basis: &mut Vec<Vec<f64>>, mut v: Vec<f64>| {
+            for _ in 0..2 {
+                for b in basis.iter() {
+                    let c = dot(&v, b);
+                    for k in 0..d {
+                        v[k] -= c * b[k];
+                    }
+                }
+            }
+            let nv = dot(&v, &v).sqrt();
+            v.iter_mut().for_each(|x| *x /= nv);
+            basis.push(v);
+        };
+        push_dir(&mut basis, diff(i1));
+        while chosen.len() < d + 1 {
+            let (mut best, mut best_dist) = (usize::MAX, -1.0);
+            for i in 0..n {
+                let mut r = diff(i);
+                for b in &basis {
+                    let c = dot(&r, b);
+                    for k in 0..d {
+                        r[k] -= c * b[k];
+                    }
+                }
+                let dist = dot(&r, &r).sqrt();
+                if dist > best_dist {
+                    (best_dist, best) = (dist, i);
+                }
+            }
+            if best_dist <= tol {
+                return None;
+            }
+            chosen.push(best);
+            push_dir(&mut basis, diff(best));
+        }
+        Some(chosen)
+    }
+
+    /// Keeping each point's residual between rounds picks exactly the points of the direct
+    /// computation, ties included: random clouds, and symmetric ones (cones of 8 edges about
+    /// lattice directions, as the primitive wrenches of a grasp) full of equal residuals.
+    #[test]
+    fn the_incremental_initial_simplex_picks_the_points_of_the_direct_one() {
+        let mut clouds: Vec<(usize, Vec<f64>)> = Vec::new();
+        for (d, n, seed) in [(3, 50, 1), (4, 80, 2), (6, 120, 3), (6, 520, 4), (8, 60, 5)] {
+            clouds.push((d, cloud(n, d, seed).concat()));
+        }
+        let mut sym = Vec::new();
+        for c in 0..13 {
+            let a = c as f64 * 2.399_963;
+            let z = 1.0 - 2.0 * (c as f64 + 0.5) / 13.0;
+            let r = (1.0 - z * z).sqrt();
+            for j in 0..8 {
+                let b = std::f64::consts::TAU * j as f64 / 8.0;
+                sym.extend_from_slice(&[
+                    r * a.cos() + 0.4 * b.cos(),
+                    r * a.sin() + 0.4 * b.sin(),
+                    z,
+                    0.1 * b.cos(),
+                    0.1 * b.sin(),
+                    if j % 2 == 0 { 0.05 } else { -0.05 },
+                ]);
+            }
+        }
+        clouds.push((6, sym));
+        for (d, pts) in &clouds {
+            let tol = tolerance_of(*d, pts, 1e-10);
+            let fast = initial_simplex(*d, pts, tol).unwrap();
+            assert_eq!(
+                Some(fast),
+                initial_simplex_from_scratch(*d, pts, tol),
+                "{d}-D"
+            );
+        }
+        // A flat cloud is degenerate both ways.
+        let flat: Vec<f64> = cloud(40, 4, 6)
+            .into_iter()
+            .flat_map(|p| [p[0], p[1], p[0] + p[1], 0.5])
+            .collect();
+        let tol = tolerance_of(4, &flat, 1e-10);
+        assert_eq!(
+            initial_simplex(4, &flat, tol),
+            Err(HullError::Degenerate { rank: 2 })
+        );
+        assert_eq!(initial_simplex_from_scratch(4, &flat, tol), None);
     }
 
     fn max_violation(h: &ConvexHull, pts: &[Vec<f64>]) -> f64 {
