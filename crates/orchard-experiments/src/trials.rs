@@ -215,15 +215,7 @@ pub fn held_grasp(
             ..setup.plan_options.analysis
         },
     )?;
-    let expected = analysis
-        .held_grip
-        .as_ref()
-        .and_then(|h| h.forces.forces.as_ref())
-        .or(analysis
-            .force_optimization
-            .as_ref()
-            .and_then(|r| r.forces.as_ref()));
-    let Some(expected) = expected else {
+    let Some(feedforward) = orchard_planning::squeeze::expected_actuator_torques(&analysis) else {
         return Ok(Err(format!(
             "the analysis finds no contact forces that hold the weight ({})",
             analysis
@@ -233,7 +225,6 @@ pub fn held_grasp(
                 .unwrap_or_default()
         )));
     };
-    let feedforward: Vec<f64> = expected.actuators.iter().map(|a| a.torque).collect();
     let held = HeldGrasp::new(
         problem,
         closed.closing.actuator_positions.clone(),

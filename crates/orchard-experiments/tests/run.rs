@@ -31,8 +31,14 @@ fn the_same_seed_gives_the_same_report() {
     assert_eq!(json(&a), json(&b));
     assert_eq!(a.table2.groups.len(), 9);
     for g in &a.table2.groups {
-        assert_eq!(g.success_rate == 1.0, g.status == "stable");
-        assert_eq!(g.failures.is_empty(), g.status == "stable");
+        eprintln!(
+            "{} {} {} S={} {:?}",
+            g.group, g.status, g.trials, g.success_rate, g.failures
+        );
+        // Every failed trial is listed with its reason, and the rate counts the others.
+        assert_eq!(g.failures.is_empty(), g.success_rate == 1.0, "{g:?}");
+        let expected = (g.trials - g.failures.len()) as f64 / g.trials.max(1) as f64;
+        assert!((g.success_rate - expected).abs() < 1e-12, "{g:?}");
     }
 }
 

@@ -40,7 +40,8 @@ pub struct SceneOptions {
     pub plan: PlanOptions,
     /// Position of H in W, m.
     pub base_position: Vector3<f64>,
-    /// Actuator command beyond the planned position along the synergy, rad.
+    /// Actuator command beyond the planned position along the synergy, rad (default: the
+    /// squeeze of the synthesis' held grip, `orchard_planning::squeeze::SqueezeOptions`).
     pub squeeze: f64,
 }
 
@@ -50,7 +51,7 @@ impl Default for SceneOptions {
             mjcf: MjcfOptions::default(),
             plan: PlanOptions::default(),
             base_position: Vector3::new(0.0, 0.0, 0.5),
-            squeeze: 0.1,
+            squeeze: orchard_planning::squeeze::SqueezeOptions::default().squeeze_rad,
         }
     }
 }
@@ -90,18 +91,14 @@ pub fn gesture_scene(
     let rotation = UnitQuaternion::rotation_between(&g_h, &-Vector3::z()).unwrap_or_else(|| {
         UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
     });
-    let synergy = &target.synergy;
-    let scale = (0..synergy.len())
-        .map(|a| synergy[a].abs())
-        .fold(0.0, f64::max);
+    let squeeze = orchard_planning::squeeze::squeeze_command(&target.synergy, options.squeeze);
     let ctrl: Vec<f64> = model
         .actuators()
         .iter()
-        .enumerate()
-        .map(|(a, act)| {
+        .zip(&squeeze)
+        .map(|(act, s)| {
             let u = plan.actuators.get(&act.name).copied().unwrap_or(0.0);
-            let s = if scale > 0.0 { synergy[a] / scale } else { 0.0 };
-            act.limits.clamp(u + options.squeeze * s)
+            act.limits.clamp(u + s)
         })
         .collect();
     let lib = MaterialLibrary::builtin();

@@ -69,6 +69,20 @@ pub struct CompliantGripOptions {
     /// a fraction of its size, then the bodies roll), so the rolling moments stay zero and the
     /// contact acts as a soft finger (forces and torsion).
     pub rolling_stiffness: bool,
+    /// Whether a contact may slide (Coulomb) while the load builds up. Off: the contacts are
+    /// elastic in every transmitted component and a contact outside its friction constraint is
+    /// reported as slipping ([`CompliantGripStatus::Slips`]). On: a contact whose elastic
+    /// friction load (`||(f_t, f_tau, m_n / e_n)||`) would exceed `mu f_n` slides until it
+    /// rests on its friction limit, its friction components scaled onto the limit along the
+    /// direction of its deformation (a secant stiffness, re-evaluated with the other
+    /// stiffnesses until they settle: loading taken as proportional, from first contact to the
+    /// load); the grip then holds with those contacts at their limit
+    /// ([`CompliantGripStatus::HoldsAtFrictionLimit`]), or finds no equilibrium.
+    pub coulomb_sliding: bool,
+    /// With sliding, the stiffnesses have settled when none changes by more than this
+    /// fraction (the secant iteration onto the friction limits converges linearly); a contact
+    /// on its limit may miss it by ten times this fraction of its normal force.
+    pub sliding_tolerance: f64,
 }
 
 impl Default for CompliantGripOptions {
@@ -80,6 +94,8 @@ impl Default for CompliantGripOptions {
             stiffness_tolerance: 1e-9,
             floor_force: 1e-3,
             rolling_stiffness: false,
+            coulomb_sliding: false,
+            sliding_tolerance: 1e-6,
         }
     }
 }
@@ -108,6 +124,9 @@ pub enum ContactState {
     Sticks,
     /// Loaded but outside its friction constraint: it would slip (or roll, or twist).
     Slips,
+    /// Loaded and resting on its friction limit after sliding while the load built up (only
+    /// with [`CompliantGripOptions::coulomb_sliding`]).
+    AtFrictionLimit,
     /// No normal force: the finger lost contact.
     Separated,
 }
@@ -138,6 +157,10 @@ pub enum CompliantGripStatus {
     Separated { contacts: Vec<String> },
     /// Equilibrium found, but these contacts are outside their friction constraints.
     Slips { contacts: Vec<String> },
+    /// Equilibrium found with these contacts resting on their friction limit (they slid while
+    /// the load built up; [`CompliantGripOptions::coulomb_sliding`]); any others stick or
+    /// separated.
+    HoldsAtFrictionLimit { contacts: Vec<String> },
     /// No equilibrium found within the iterations (e.g. the squeeze cannot hold the load, or
     /// the loaded contacts do not restrain the object).
     NotConverged { reason: String },
@@ -148,7 +171,9 @@ impl CompliantGripStatus {
     pub fn holds(&self) -> bool {
         matches!(
             self,
-            CompliantGripStatus::Holds | CompliantGripStatus::Separated { .. }
+            CompliantGripStatus::Holds
+                | CompliantGripStatus::Separated { .. }
+                | CompliantGripStatus::HoldsAtFrictionLimit { .. }
         )
     }
 }
@@ -166,6 +191,13 @@ impl std::fmt::Display for CompliantGripStatus {
             }
             CompliantGripStatus::Slips { contacts } => {
                 write!(f, "slips at {}", contacts.join(", "))
+            }
+            CompliantGripStatus::HoldsAtFrictionLimit { contacts } => {
+                write!(
+                    f,
+                    "holds, with contacts at their friction limit ({})",
+                    contacts.join(", ")
+                )
             }
             CompliantGripStatus::NotConverged { reason } => write!(f, "not converged: {reason}"),
         }
@@ -269,6 +301,42 @@ impl CompliantGrip {
     /// The grasp matrix the grip was solved with (6 x m).
     pub fn grasp_matrix(&self) -> &DMatrix<f64> {
         &self.g
+    }
+}
+
+/// The wrench components `[f_t f_tau f_n m_t m_tau m_n]` that friction limits: `f_t`, `f_tau`
+/// and the torsion `m_n`.
+const FRICTION_COMPONENTS: [usize; 3] = [0, 1, 5];
+
+/// The factor in (0, 1] on a contact's elastic friction components (stiffnesses `k`,
+/// deformations `delta`, both in the model's component order) that puts its friction load
+/// `||(f_t, f_tau, m_n / e_n)||` on `mu f_n` (1 when it is within).
+fn friction_scale(
+    model: &ContactModel,
+    pair: &HertzPair,
+    f_n: f64,
+    k: &[f64],
+    delta: &[f64],
+) -> f64 {
+    let m = crate::analysis::model_at(model, pair, f_n).unwrap_or(*model);
+    let mut w = [0.0; 6];
+    for (j, &c) in m.components().iter().enumerate() {
+        if FRICTION_COMPONENTS.contains(&c) {
+            w[c] = k[j] * delta[j];
+        }
+    }
+    let load = match m {
+        ContactModel::Frictionless => 0.0,
+        ContactModel::Point { .. } => w[0].hypot(w[1]),
+        ContactModel::Soft { e_n, .. } | ContactModel::Patch { e_n, .. } => {
+            w[0].hypot(w[1]).hypot(w[5] / e_n)
+        }
+    };
+    let limit = m.mu() * f_n;
+    if load > limit && load > 0.0 {
+        (limit / load).clamp(1e-12, 1.0)
+    } else {
+        1.0
     }
 }
 
@@ -443,6 +511,8 @@ pub fn compliant_grip(
     let merit = |grad: &DVector<f64>| grad.component_mul(&scale).norm();
 
     let mut iterations = 0;
+    // Per contact, the factor on its friction components' stiffness (1: sticks).
+    let mut sliding_scale = vec![1.0; contacts.len()];
     let mut converged = false;
     let mut settled = false;
     let mut last_reason = String::new();
@@ -523,14 +593,36 @@ pub fn compliant_grip(
         if settled {
             break;
         }
-        // Re-evaluate the non-normal stiffnesses at the new normal forces.
-        let (_, lambda, _, _) = eval(&z, &stiff);
+        // Re-evaluate the non-normal stiffnesses at the new normal forces (and, with sliding,
+        // scale a sliding contact's friction components onto its limit).
+        let (delta, lambda, _, _) = eval(&z, &stiff);
+        let mut new_scale = vec![1.0; contacts.len()];
         let new: Vec<Vec<f64>> = layout
             .contacts
             .iter()
             .enumerate()
-            .map(|(i, &(off, _, kn))| stiff_at(i, lambda[off + kn]))
+            .map(|(i, &(off, len, kn))| {
+                let f_n = lambda[off + kn];
+                let mut k = stiff_at(i, f_n);
+                if options.coulomb_sliding && f_n > 0.0 {
+                    let s = friction_scale(
+                        &layout.models[i],
+                        &pairs[i],
+                        f_n,
+                        &k,
+                        &delta.as_slice()[off..off + len],
+                    );
+                    new_scale[i] = s;
+                    for (j, &c) in layout.models[i].components().iter().enumerate() {
+                        if FRICTION_COMPONENTS.contains(&c) {
+                            k[j] *= s;
+                        }
+                    }
+                }
+                k
+            })
             .collect();
+        sliding_scale = new_scale;
         let change = new
             .iter()
             .zip(&stiff)
@@ -541,7 +633,12 @@ pub fn compliant_grip(
             })
             .fold(0.0, f64::max);
         stiff = new;
-        settled = change <= options.stiffness_tolerance;
+        let tolerance = if options.coulomb_sliding {
+            options.stiffness_tolerance.max(options.sliding_tolerance)
+        } else {
+            options.stiffness_tolerance
+        };
+        settled = change <= tolerance;
         if outer + 1 == options.max_outer_iterations {
             converged = false;
             last_reason = format!(
@@ -578,7 +675,12 @@ pub fn compliant_grip(
         let (margin, state) = if f_n > 0.0 {
             let model = crate::analysis::model_at(&layout.models[i], &pairs[i], f_n)?;
             let margin = cone_margin(&model, &wrench);
-            let state = if margin > 0.0 {
+            let at_limit = options.coulomb_sliding
+                && sliding_scale[i] < 1.0
+                && margin > -10.0 * options.sliding_tolerance * f_n.max(1e-3);
+            let state = if at_limit {
+                ContactState::AtFrictionLimit
+            } else if margin > 0.0 {
                 ContactState::Sticks
             } else {
                 ContactState::Slips
@@ -610,6 +712,10 @@ pub fn compliant_grip(
     } else if !of_state(ContactState::Slips).is_empty() {
         CompliantGripStatus::Slips {
             contacts: of_state(ContactState::Slips),
+        }
+    } else if !of_state(ContactState::AtFrictionLimit).is_empty() {
+        CompliantGripStatus::HoldsAtFrictionLimit {
+            contacts: of_state(ContactState::AtFrictionLimit),
         }
     } else if !of_state(ContactState::Separated).is_empty() {
         CompliantGripStatus::Separated {

@@ -48,15 +48,7 @@ impl JointStiffness {
                 Ok(Some(vec![*n_m_per_rad; model.dof_count()]))
             }
             JointStiffness::Servo => {
-                let servo = HandServo::new(model, &ControlParams::builtin(), 0).map_err(|e| {
-                    PlanningError::invalid(
-                        "joint_stiffness",
-                        format!(
-                            "the servo stiffness of the built-in control data does not fit \
-                             this hand ({e}); choose rigid or uniform joint stiffness"
-                        ),
-                    )
-                })?;
+                let servo = servo_of(model)?;
                 let k = servo.servo_stiffness().joint_stiffness_uncoupled();
                 let k: Vec<f64> = k.as_slice().to_vec();
                 if let Some((i, v)) = k
@@ -73,4 +65,51 @@ impl JointStiffness {
             }
         }
     }
+
+    /// The stiffness per actuator, N m/rad (N/m for a linear actuator), that a squeeze of the
+    /// servos works against (`None`: rigid joints, where a squeeze has no finite force).
+    /// [`JointStiffness::Servo`]: the servos' proportional stiffness (`k_u`, the same control
+    /// data as [`JointStiffness::per_dof`]); [`JointStiffness::Uniform`]: the same value per
+    /// actuator. Errors as [`JointStiffness::per_dof`].
+    pub fn per_actuator(&self, model: &HandModel) -> Result<Option<Vec<f64>>, PlanningError> {
+        match self {
+            JointStiffness::Rigid => Ok(None),
+            JointStiffness::Uniform { n_m_per_rad } => {
+                self.per_dof(model)?;
+                Ok(Some(vec![*n_m_per_rad; model.actuator_count()]))
+            }
+            JointStiffness::Servo => {
+                let servo = servo_of(model)?;
+                let k: Vec<f64> = servo
+                    .servo_stiffness()
+                    .actuator_stiffness()
+                    .as_slice()
+                    .to_vec();
+                if let Some((i, v)) = k
+                    .iter()
+                    .enumerate()
+                    .find(|(_, v)| !(v.is_finite() && **v > 0.0))
+                {
+                    return Err(PlanningError::invalid(
+                        format!("actuator_stiffness[{i}]"),
+                        format!("the servo gives {v} N m/rad; choose rigid or uniform"),
+                    ));
+                }
+                Ok(Some(k))
+            }
+        }
+    }
+}
+
+/// The servos of the built-in control data for `model`.
+fn servo_of(model: &HandModel) -> Result<HandServo, PlanningError> {
+    HandServo::new(model, &ControlParams::builtin(), 0).map_err(|e| {
+        PlanningError::invalid(
+            "joint_stiffness",
+            format!(
+                "the servo stiffness of the built-in control data does not fit this hand \
+                 ({e}); choose rigid or uniform joint stiffness"
+            ),
+        )
+    })
 }

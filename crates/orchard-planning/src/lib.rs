@@ -19,6 +19,11 @@
 //! - [`mod@range`]: the graspable range, every gesture planned on citrus spheres of a sweep of
 //!   diameters (paper section 5.1), the smallest and largest diameter with a stable gesture.
 //!
+//! - [`mod@squeeze`]: the held grip of a position-servoed hand, squeezed past first contact
+//!   along the gesture's synergy (the compliant grip of `orchard_grasp`), under the weight and
+//!   through the dynamic-test cases; the one definition that grasp synthesis judges and the
+//!   experiments hold.
+//!
 //! Units SI (m, N, N m, rad, kg, A); frames named in field names (`_h`: hand frame H, `_link`:
 //! a link frame, `_object`: the object frame, centred on the sphere and aligned with H).
 //!
@@ -52,6 +57,7 @@ pub mod paper;
 pub mod plan;
 pub mod range;
 pub mod search;
+pub mod squeeze;
 
 pub use error::PlanningError;
 pub use fingertip_analysis::{

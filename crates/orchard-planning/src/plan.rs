@@ -22,12 +22,19 @@
 //!    of its expected segments, or the palm not touching where the gesture needs it
 //!    (`insufficient_contact`); no force closure (`not_force_closure`); no contact forces that
 //!    hold the weight within friction and the actuators' stall torques, a bruising peak
-//!    pressure, or a held grip that slips under one of the paper's 1.8 m/s² accelerations
-//!    (`infeasible`, with the reason).
-//! 5. **Score** ([`PlanObjective`]): by default the least cone margin (N) of the static grip
-//!    held through the six 1.8 m/s² cases (through the grasp stiffness of the contacts and,
-//!    by default, the joint servos of the control crate, [`JointStiffness`]: the hand does not
-//!    re-plan during the move), ties broken by epsilon_L1. A failing candidate ranks below any
+//!    pressure, or a held grip that slips under the weight or under one of the paper's 1.8
+//!    m/s² accelerations (`infeasible`, with the reason).
+//! 5. **The held grip** ([`HeldGripModel`]): by default the servos' squeeze
+//!    ([`crate::squeeze`]: 0.05 rad past first contact along the synergy, the feed-forward of
+//!    the grip the analysis expects, the compliant grip of the contacts and the servos, pads
+//!    sliding onto their friction limit where the squeeze pushes them obliquely). It must hold
+//!    under the weight within the stall torques and the bruise limit, and through each
+//!    1.8 m/s² case with the same command (the hand does not re-plan during the move), the
+//!    object moving at most 2 mm and 3 deg under each load. [`HeldGripModel::LightestGrip`]
+//!    keeps the analysis' held grip instead (the lightest grip through the grasp stiffness,
+//!    [`JointStiffness`]).
+//! 6. **Score** ([`PlanObjective`]): by default the least cone margin (N) of the held grip
+//!    through the six cases, ties broken by epsilon_L1. A failing candidate ranks below any
 //!    stable one, and failures rank among themselves by how far they got (the order above).
 //!
 //! Candidates are scored with a light analysis (force closure, the forces under the weight and
@@ -64,6 +71,7 @@ use crate::fingertip_analysis::{dynamic_test_accelerations, DYNAMIC_TEST_ACCELER
 use crate::hand_object::{touch_contacts, GeometryOracle, HandSurface, TouchContact};
 pub use crate::joint_stiffness::JointStiffness;
 use crate::search::{search, SearchOptions};
+use crate::squeeze::{self, SqueezeOptions};
 use crate::PlanningError;
 
 /// What a gesture asks of the hand, resolved for one hand model and one object.
@@ -99,6 +107,27 @@ pub enum PlanObjective {
     Epsilon,
 }
 
+/// The grip that is judged under the weight and held through the dynamic-test cases.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum HeldGripModel {
+    /// The servos squeeze past first contact along the gesture's synergy, with the feed-forward
+    /// of the grip the analysis expects ([`crate::squeeze`]; the default). Needs a finite joint
+    /// stiffness ([`JointStiffness::Servo`] or [`JointStiffness::Uniform`]).
+    Squeeze(SqueezeOptions),
+    /// The analysis' held grip: the lightest grip under the weight with the held-grip friction
+    /// safety factor, each case's inertial wrench applied through the grasp stiffness
+    /// (`orchard_grasp::analysis`, linear; contacts the lightest grip leaves unloaded carry no
+    /// preload).
+    LightestGrip,
+}
+
+impl Default for HeldGripModel {
+    fn default() -> Self {
+        HeldGripModel::Squeeze(SqueezeOptions::default())
+    }
+}
+
 /// Settings of [`plan_grasp`].
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PlanOptions {
@@ -118,6 +147,8 @@ pub struct PlanOptions {
     /// The joint stiffness of the grasp stiffness behind the held grip (default: the servo
     /// stiffness of the joint control, [`JointStiffness::Servo`]).
     pub joint_stiffness: JointStiffness,
+    /// The held grip of the static and dynamic checks (default: the servos' squeeze).
+    pub held_grip: HeldGripModel,
     pub objective: PlanObjective,
     /// Settings of the final analysis (the candidates' light analysis uses the same ones with
     /// the quality, minimum friction and linearised check left out).
@@ -138,6 +169,7 @@ impl Default for PlanOptions {
             hand_surface: HandSurface::default(),
             dynamic_acceleration: DYNAMIC_TEST_ACCELERATION,
             joint_stiffness: JointStiffness::Servo,
+            held_grip: HeldGripModel::default(),
             objective: PlanObjective::DynamicMargin,
             analysis: AnalysisOptions {
                 contact_limits: ContactLimits::FOLLOW_FORCE,
@@ -164,6 +196,8 @@ pub enum InfeasibleCause {
     },
     /// The held grip slips under a dynamic-test acceleration.
     DynamicSlip { case: String, contacts: Vec<String> },
+    /// The squeezed grip slips (or finds no equilibrium) under the weight alone.
+    StaticSlip { detail: String },
 }
 
 /// The outcome of a plan.
@@ -258,6 +292,29 @@ pub struct PlannedContact {
     pub peak_pressure: Option<f64>,
     /// The contact force on the object in H, N (for drawing).
     pub force_h: Option<[f64; 3]>,
+    /// Normal force of the held (squeezed) grip under the weight, N (`None`: not evaluated,
+    /// e.g. with [`HeldGripModel::LightestGrip`]).
+    pub held_normal_force: Option<f64>,
+    /// Hertz peak pressure of the held grip under the weight, Pa.
+    pub held_peak_pressure: Option<f64>,
+}
+
+/// The held grip of a plan under the weight ([`HeldGripModel`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlannedHeldGrip {
+    /// `"squeeze"` or `"lightest_grip"`.
+    pub model: &'static str,
+    /// The compliant grip's status under the weight (`"holds"`, `"slips at ..."`).
+    pub verdict: String,
+    /// Squeeze command per actuator (name to rad), for [`HeldGripModel::Squeeze`].
+    pub squeeze: std::collections::BTreeMap<String, f64>,
+    /// Sum of the normal forces under the weight, N.
+    pub total_normal_force: Option<f64>,
+    /// Least cone margin under the weight, N.
+    pub least_cone_margin: Option<f64>,
+    /// The most loaded actuator and its torque over its stall torque.
+    pub peak_actuator: Option<String>,
+    pub peak_actuator_load: Option<f64>,
 }
 
 /// One dynamic-test case of the plan.
@@ -291,6 +348,8 @@ pub struct GraspPlan {
     pub epsilon_l1: Option<f64>,
     /// Least cone margin of the held grip over the dynamic cases, N.
     pub dynamic_margin: Option<f64>,
+    /// The held grip under the weight (`None`: the candidate failed before it).
+    pub held_grip: Option<PlannedHeldGrip>,
     pub load_cases: Vec<PlannedLoadCase>,
     /// Why each actuator stopped.
     pub closing: Closing,
@@ -318,6 +377,8 @@ struct Context<'a> {
     light: AnalysisOptions,
     /// Joint stiffness per DOF, N m/rad (`None`: rigid).
     joint_stiffness: Option<Vec<f64>>,
+    /// Servo stiffness per actuator and the squeeze settings, for [`HeldGripModel::Squeeze`].
+    squeeze: Option<(Vec<f64>, SqueezeOptions)>,
     /// Per still finger expected to touch (no actuator of the synergy moves any of its links):
     /// its geometry objects on the expected segments.
     still_objects: Vec<Vec<usize>>,
@@ -335,6 +396,20 @@ struct Evaluation {
     closing: Closing,
     contacts: Vec<TouchContact>,
     analysis: Option<GraspAnalysis>,
+    held: Option<Held>,
+}
+
+/// The squeezed grip of a candidate under the weight and through the load cases.
+struct Held {
+    command: orchard_grasp::GripCommand,
+    /// The squeeze alone (no load, no feed-forward).
+    reference: orchard_grasp::CompliantGrip,
+    weight: orchard_grasp::CompliantGrip,
+    /// Hertz peak pressure of each contact under the weight, Pa (0 when unloaded).
+    peak_pressures: Vec<Option<f64>>,
+    /// The most loaded actuator under the weight and its torque over its stall torque.
+    peak_actuator: Option<(usize, f64)>,
+    cases: Vec<orchard_grasp::CompliantGrip>,
 }
 
 fn better(a: &Evaluation, b: &Evaluation) -> bool {
@@ -479,6 +554,23 @@ fn context<'a>(
             ..options.analysis
         },
         joint_stiffness: options.joint_stiffness.per_dof(model)?,
+        squeeze: match options.held_grip {
+            HeldGripModel::LightestGrip => None,
+            HeldGripModel::Squeeze(sq) => {
+                sq.validate()?;
+                let k = options
+                    .joint_stiffness
+                    .per_actuator(model)?
+                    .ok_or_else(|| {
+                        PlanningError::invalid(
+                            "held_grip",
+                            "a squeeze needs a finite joint stiffness (servo or uniform); with \
+                         rigid joints choose the lightest grip",
+                        )
+                    })?;
+                Some((k, sq))
+            }
+        },
         still_objects: still_finger_objects(model, geometry, target)?,
         preshape_hand_from_link: preshape_kin.hand_from_link,
     })
@@ -686,6 +778,7 @@ fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) ->
         closing,
         contacts,
         analysis: None,
+        held: None,
     };
     let options = if full {
         &ctx.options.analysis
@@ -704,7 +797,7 @@ fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) ->
             )
         }
     };
-    let (status, score, tie) = judge(ctx, &problem, &analysis);
+    let (status, score, tie, held) = judge(ctx, &problem, &contacts, &analysis);
     Evaluation {
         status,
         score,
@@ -713,6 +806,7 @@ fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) ->
         closing,
         contacts,
         analysis: Some(analysis),
+        held,
     }
 }
 
@@ -736,6 +830,7 @@ fn close_and_build(
             closing,
             contacts,
             analysis: None,
+            held: None,
         }))
     };
     let model = ctx.model;
@@ -977,7 +1072,186 @@ fn contact_name(model: &HandModel, t: &TouchContact) -> String {
     }
 }
 
-fn judge(ctx: &Context<'_>, problem: &GraspProblem, a: &GraspAnalysis) -> (PlanStatus, f64, f64) {
+/// The status, score and tie of a candidate, and its squeezed grip when it got that far.
+fn judge(
+    ctx: &Context<'_>,
+    problem: &GraspProblem,
+    contacts: &[TouchContact],
+    a: &GraspAnalysis,
+) -> (PlanStatus, f64, f64, Option<Held>) {
+    let (status, score, tie) = judge_analysis(ctx, problem, a);
+    if !status.is_stable() {
+        return (status, score, tie, None);
+    }
+    let Some((stiffness, options)) = &ctx.squeeze else {
+        return (status, score, tie, None);
+    };
+    let eps = a.epsilon_l1.unwrap_or(0.0);
+    let fail = |status: PlanStatus, held: Option<Held>| (status, f64::NEG_INFINITY, eps, held);
+    let gaps: Vec<f64> = contacts.iter().map(|t| t.gap).collect();
+    let command = match squeeze::grip_command(
+        &ctx.target.synergy,
+        &gaps,
+        stiffness,
+        squeeze::expected_actuator_torques(a),
+        options,
+    ) {
+        Ok(c) => c,
+        Err(e) => {
+            let detail = format!("no squeeze command: {e}");
+            return fail(
+                PlanStatus::Infeasible {
+                    reason: detail.clone(),
+                    cause: InfeasibleCause::StaticSlip { detail },
+                },
+                None,
+            );
+        }
+    };
+    let solve = || -> Result<Held, PlanningError> {
+        let reference = squeeze::squeeze_only(problem, &command, options)?;
+        let weight = squeeze::squeeze(problem, &command, options)?;
+        let cases = if weight.status.holds() && options.moved_too_far(&weight, &reference).is_none()
+        {
+            squeeze::hold_cases(problem, &command, options)?
+        } else {
+            Vec::new()
+        };
+        let peak_pressures = weight
+            .contacts
+            .iter()
+            .zip(problem.contact_hertz())
+            .map(|(c, h)| {
+                let h = h.as_ref()?;
+                if c.normal_force > 0.0 {
+                    h.pair
+                        .at_force(c.normal_force)
+                        .ok()
+                        .map(|p| p.peak_pressure_pa)
+                } else {
+                    Some(0.0)
+                }
+            })
+            .collect();
+        Ok(Held {
+            command: command.clone(),
+            reference,
+            peak_actuator: squeeze::peak_actuator_load(problem, &weight),
+            weight,
+            peak_pressures,
+            cases,
+        })
+    };
+    let held = match solve() {
+        Ok(h) => h,
+        Err(e) => {
+            let detail = format!("the squeezed grip could not be solved: {e}");
+            return fail(
+                PlanStatus::Infeasible {
+                    reason: detail.clone(),
+                    cause: InfeasibleCause::StaticSlip { detail },
+                },
+                None,
+            );
+        }
+    };
+    let moved = options.moved_too_far(&held.weight, &held.reference);
+    if !held.weight.status.holds() || moved.is_some() {
+        let detail = match moved {
+            Some(m) if held.weight.status.holds() => format!("the squeezed grip slips: {m}"),
+            _ => format!("the squeezed grip {}", held.weight.status),
+        };
+        return fail(
+            PlanStatus::Infeasible {
+                reason: format!("under the weight, {detail}"),
+                cause: InfeasibleCause::StaticSlip { detail },
+            },
+            Some(held),
+        );
+    }
+    if let Some((k, load)) = held.peak_actuator {
+        if load > 1.0 {
+            let actuator = ctx.model.actuators()[k].name.clone();
+            return fail(
+                PlanStatus::Infeasible {
+                    reason: format!(
+                        "the squeezed grip needs {load:.2} times the stall torque of {actuator}"
+                    ),
+                    cause: InfeasibleCause::Actuator { actuator },
+                },
+                Some(held),
+            );
+        }
+    }
+    // Bruising at the squeezed forces.
+    if let Some(allowable) = ctx.allowable {
+        for (p0, name) in held.peak_pressures.iter().zip(problem.contact_names()) {
+            if let Some(p0) = p0.filter(|p| *p > allowable) {
+                return fail(
+                    PlanStatus::Infeasible {
+                        reason: format!(
+                            "{name}: peak pressure {:.3} MPa of the squeezed grip above the \
+                             allowable {:.3} MPa",
+                            p0 * 1e-6,
+                            allowable * 1e-6
+                        ),
+                        cause: InfeasibleCause::Bruising {
+                            contact: name.clone(),
+                            peak_pressure: p0,
+                            allowable,
+                        },
+                    },
+                    Some(held),
+                );
+            }
+        }
+    }
+    let mut least = f64::INFINITY;
+    for (grip, case) in held.cases.iter().zip(problem.load_cases()) {
+        least = least.min(squeeze::least_margin(grip).unwrap_or(f64::NEG_INFINITY));
+        let moved = options.moved_too_far(grip, &held.weight);
+        if !grip.status.holds() || moved.is_some() {
+            let contacts = match &grip.status {
+                orchard_grasp::CompliantGripStatus::Slips { contacts }
+                | orchard_grasp::CompliantGripStatus::HoldsAtFrictionLimit { contacts } => {
+                    contacts.clone()
+                }
+                _ => Vec::new(),
+            };
+            let reason = match moved {
+                Some(m) if grip.status.holds() => {
+                    format!("{}: the squeezed grip slips: {m}", case.label)
+                }
+                _ => format!("{}: the squeezed grip {}", case.label, grip.status),
+            };
+            return (
+                PlanStatus::Infeasible {
+                    reason,
+                    cause: InfeasibleCause::DynamicSlip {
+                        case: case.label.clone(),
+                        contacts,
+                    },
+                },
+                f64::NEG_INFINITY,
+                eps,
+                Some(held),
+            );
+        }
+    }
+    let (score, tie) = match ctx.options.objective {
+        PlanObjective::DynamicMargin => (least, eps),
+        PlanObjective::Epsilon => (eps, least),
+    };
+    (PlanStatus::Stable, score, tie, Some(held))
+}
+
+/// The checks of the analysis itself: closure, the forces under the weight, bruising, and (for
+/// [`HeldGripModel::LightestGrip`]) the analysis' held grip through the load cases.
+fn judge_analysis(
+    ctx: &Context<'_>,
+    problem: &GraspProblem,
+    a: &GraspAnalysis,
+) -> (PlanStatus, f64, f64) {
     let eps = a.epsilon_l1.unwrap_or(0.0);
     if a.force_closure != Some(true) {
         let reason = status_text(&a.closure.status);
@@ -1038,6 +1312,10 @@ fn judge(ctx: &Context<'_>, problem: &GraspProblem, a: &GraspAnalysis) -> (PlanS
             }
         }
     }
+    if ctx.squeeze.is_some() {
+        // The squeezed grip is judged by the caller.
+        return (PlanStatus::Stable, 0.0, eps);
+    }
     // Dynamic cases through the held grip.
     let mut least = f64::INFINITY;
     for case in &a.load_cases {
@@ -1074,6 +1352,48 @@ fn judge(ctx: &Context<'_>, problem: &GraspProblem, a: &GraspAnalysis) -> (PlanS
     (PlanStatus::Stable, score, tie)
 }
 
+/// The held grip of an evaluation under the weight, for the report.
+fn held_summary(ctx: &Context<'_>, e: &Evaluation) -> Option<PlannedHeldGrip> {
+    let model = ctx.model;
+    if let Some(h) = &e.held {
+        let problem_actuators = model.actuators();
+        let peak = h.peak_actuator;
+        return Some(PlannedHeldGrip {
+            model: "squeeze",
+            verdict: h.weight.status.to_string(),
+            squeeze: problem_actuators
+                .iter()
+                .zip(&h.command.squeeze)
+                .map(|(a, s)| (a.name.clone(), *s))
+                .collect(),
+            total_normal_force: Some(h.weight.contacts.iter().map(|c| c.normal_force).sum()),
+            least_cone_margin: squeeze::least_margin(&h.weight),
+            peak_actuator: peak.map(|(i, _)| problem_actuators[i].name.clone()),
+            peak_actuator_load: peak.map(|(_, l)| l),
+        });
+    }
+    if ctx.squeeze.is_some() {
+        return None;
+    }
+    let held = e.analysis.as_ref()?.held_grip.as_ref()?;
+    let forces = held.forces.forces.as_ref();
+    let peak = forces.and_then(|f| {
+        f.actuators
+            .iter()
+            .map(|a| (a.name.clone(), a.load_ratio))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    });
+    Some(PlannedHeldGrip {
+        model: "lightest_grip",
+        verdict: held.forces.status.to_string(),
+        squeeze: Default::default(),
+        total_normal_force: forces.map(|f| f.total_normal_force),
+        least_cone_margin: None,
+        peak_actuator: peak.as_ref().map(|p| p.0.clone()),
+        peak_actuator_load: peak.map(|p| p.1),
+    })
+}
+
 fn report(ctx: &Context<'_>, e: Evaluation, evaluations: usize, start: Instant) -> GraspPlan {
     let model = ctx.model;
     let configuration = model
@@ -1108,7 +1428,18 @@ fn report(ctx: &Context<'_>, e: Evaluation, evaluations: usize, start: Instant) 
                     + t.frame_h.n.into_inner() * w[2];
                 [v.x, v.y, v.z]
             });
+            let held_normal_force = e
+                .held
+                .as_ref()
+                .and_then(|h| h.weight.contacts.get(i))
+                .map(|c| c.normal_force);
+            let held_peak_pressure = e
+                .held
+                .as_ref()
+                .and_then(|h| h.peak_pressures.get(i).copied().flatten());
             PlannedContact {
+                held_normal_force,
+                held_peak_pressure,
                 link: model.links()[t.link.0].name.clone(),
                 finger: t.finger.map(|f| model.fingers()[f].name.clone()),
                 segment: t.segment,
@@ -1123,10 +1454,28 @@ fn report(ctx: &Context<'_>, e: Evaluation, evaluations: usize, start: Instant) 
             }
         })
         .collect();
-    let load_cases = e
-        .analysis
-        .as_ref()
-        .map(|a| {
+    let held_grip = held_summary(ctx, &e);
+    let squeezed_cases = e.held.as_ref().filter(|h| !h.cases.is_empty()).map(|h| {
+        h.cases
+            .iter()
+            .zip(
+                e.analysis
+                    .as_ref()
+                    .map(|a| a.load_cases.as_slice())
+                    .unwrap_or_default(),
+            )
+            .zip(dynamic_test_accelerations(ctx.options.dynamic_acceleration))
+            .map(|((g, c), a_h)| PlannedLoadCase {
+                label: c.label.clone(),
+                acceleration_h: a_h.into(),
+                verdict: g.status.to_string(),
+                holds: g.status.holds(),
+                least_cone_margin: squeeze::least_margin(g),
+            })
+            .collect::<Vec<_>>()
+    });
+    let load_cases = squeezed_cases.clone().or_else(|| {
+        e.analysis.as_ref().map(|a| {
             a.load_cases
                 .iter()
                 .zip(dynamic_test_accelerations(ctx.options.dynamic_acceleration))
@@ -1142,12 +1491,24 @@ fn report(ctx: &Context<'_>, e: Evaluation, evaluations: usize, start: Instant) 
                 })
                 .collect()
         })
-        .unwrap_or_default();
-    let dynamic_margin = e
-        .analysis
-        .as_ref()
-        .and_then(|a| a.load_case_summary.as_ref())
-        .and_then(|s| s.least_cone_margin);
+    });
+    let load_cases = if ctx.squeeze.is_some() && squeezed_cases.is_none() {
+        // The squeeze was not held through the cases (the candidate failed before them).
+        Vec::new()
+    } else {
+        load_cases.unwrap_or_default()
+    };
+    let dynamic_margin = if ctx.squeeze.is_some() {
+        load_cases
+            .iter()
+            .map(|c| c.least_cone_margin.unwrap_or(f64::NEG_INFINITY))
+            .reduce(f64::min)
+    } else {
+        e.analysis
+            .as_ref()
+            .and_then(|a| a.load_case_summary.as_ref())
+            .and_then(|s| s.least_cone_margin)
+    };
     let q = e.hand_from_object.rotation;
     GraspPlan {
         status: e.status,
@@ -1161,6 +1522,7 @@ fn report(ctx: &Context<'_>, e: Evaluation, evaluations: usize, start: Instant) 
         force_closure: e.analysis.as_ref().and_then(|a| a.force_closure),
         epsilon_l1: e.analysis.as_ref().and_then(|a| a.epsilon_l1),
         dynamic_margin,
+        held_grip,
         load_cases,
         closing: e.closing,
         evaluations,

@@ -60,16 +60,16 @@ fn a_two_finger_pinch_of_the_cherry_tomato_touches_both_pads_without_penetrating
     assert!(d >= -1e-4 - 1e-9, "penetration {d} m");
 }
 
-/// The issue's target pattern (fast: about 25 s in the test profile for the nine plans). Not yet
-/// met: groups c-f, h and i end short of `stable` with the current gesture data, each with its
-/// reason (c, h: the thumb, abducted 60 deg, flexes toward the wrist and reaches its limits
-/// without touching; d: the held grip slips under +x_h 1.8 m/s^2, also with the servo
-/// compliance; e: thumb_mcp would need about 4 times its stall torque; f: every expected segment
-/// touches but the held grip slips, its finger contacts carrying no preload; i: middle and ring
-/// touch only with the fingertip; docs/gestures.md, "What the grasp synthesis finds");
-/// kept as the open target. Run with `cargo test -p orchard-planning --test synthesis -- --ignored`.
+/// The issue's target pattern (fast: about 10 s in the test profile for the nine plans). Not yet
+/// met: a, b and f plan `stable` and g fails on geometry, but c, d, e, h and i end short of
+/// `stable` with the current gesture data, each with its reason (c, h: the thumb, abducted
+/// 60 deg, flexes toward the wrist and reaches its limits without touching; d: the squeezed
+/// grip finds no equilibrium under the weight; e: thumb_mcp would need about 4 times its stall
+/// torque; i: middle and ring touch only with the fingertip; docs/gestures.md, "What the grasp
+/// synthesis finds"); kept as the open target. Run with
+/// `cargo test -p orchard-planning --test synthesis -- --ignored`.
 #[test]
-#[ignore = "open target of the objects/gestures issue: c-f, h, i do not plan to stable yet"]
+#[ignore = "open target of the objects/gestures issue: c, d, e, h, i do not plan to stable yet"]
 fn table2_pattern_eight_groups_stable_and_the_branch_fails() {
     let model = orchard_hand();
     let lib = GestureLibrary::builtin();
@@ -258,7 +258,8 @@ fn the_default_joint_stiffness_is_the_servo_stiffness_of_the_pid_gains() {
     assert!(e.contains("joint_stiffness"), "{e}");
 }
 
-/// The dynamic test goes through the grasp stiffness with the servo compliance: the held grip's
+/// With the lightest grip as the held grip (`HeldGripModel::LightestGrip`), the dynamic test
+/// goes through the grasp stiffness with the servo compliance: the held grip's
 /// margins under the 1.8 m/s² cases differ from those of rigid joints (compliant joints shift
 /// the load between the contacts), while the static grip under the weight alone is the same.
 #[test]
@@ -271,6 +272,7 @@ fn servo_compliance_changes_the_held_grip_of_the_dynamic_test() {
     let mut fixed = PlanOptions::default();
     fixed.search.samples = 0;
     fixed.search.refine_rounds = 0;
+    fixed.held_grip = orchard_planning::plan::HeldGripModel::LightestGrip;
     let rigid_fixed = PlanOptions {
         joint_stiffness: JointStiffness::Rigid,
         ..fixed.clone()
@@ -294,5 +296,52 @@ fn servo_compliance_changes_the_held_grip_of_the_dynamic_test() {
     assert!(
         ma.iter().zip(&mb).any(|(x, y)| (x - y).abs() > 1e-6),
         "servo {ma:?} vs rigid {mb:?}"
+    );
+}
+
+#[test]
+fn the_palm_grasp_holds_with_the_servo_squeeze_and_slips_with_the_lightest_grip() {
+    let model = orchard_hand();
+    let lib = GestureLibrary::builtin();
+    let object = builtin_object("small_citrus_58").unwrap();
+    let squeezed =
+        plan_gesture(&model, &lib, "palm_grasp", &object, &PlanOptions::default()).unwrap();
+    assert!(squeezed.status.is_stable(), "{}", squeezed.status);
+    assert_eq!(squeezed.load_cases.len(), 6);
+    assert!(
+        squeezed.load_cases.iter().all(|c| c.holds),
+        "{:?}",
+        squeezed.load_cases
+    );
+    // The squeeze preloads the finger pads: several contacts carry force under the weight.
+    let held = squeezed.held_grip.as_ref().expect("evaluated");
+    assert_eq!(held.model, "squeeze");
+    let loaded = squeezed
+        .contacts
+        .iter()
+        .filter(|c| c.held_normal_force.is_some_and(|f| f > 1e-3))
+        .count();
+    assert!(loaded >= 3, "{:?}", squeezed.contacts);
+    let lightest = plan_gesture(
+        &model,
+        &lib,
+        "palm_grasp",
+        &object,
+        &PlanOptions {
+            held_grip: orchard_planning::plan::HeldGripModel::LightestGrip,
+            ..PlanOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(
+        matches!(
+            lightest.status,
+            PlanStatus::Infeasible {
+                cause: orchard_planning::plan::InfeasibleCause::DynamicSlip { .. },
+                ..
+            }
+        ),
+        "{}",
+        lightest.status
     );
 }

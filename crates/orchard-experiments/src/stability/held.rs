@@ -14,7 +14,9 @@
 //! friction constraint (cone margin, limits at its own force).
 //!
 //! # Slip
-//! A contact whose margin drops to zero slips. In the static hold the grip is then re-solved
+//! A contact whose margin drops to zero slips (a contact that rests on its friction limit in
+//! the held grip, after sliding while the squeeze built up, is not watched: see
+//! the linear grip's `margins`). In the static hold the grip is then re-solved
 //! without it (the other contacts take its load; the servo reference and feed-forward stay
 //! what the controller was given), repeatedly while the re-solved grip has slipping contacts;
 //! a grip that cannot be re-solved, or has no contact left, drops the object.
@@ -23,31 +25,17 @@ use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
 use orchard_control::{ControlParams, HandServo};
 use orchard_grasp::problem::GraspProblem;
 use orchard_grasp::{
-    compliant_grip, CompliantGrip, CompliantGripOptions, CompliantGripStatus, GripCommand,
-    GripLinearization,
+    compliant_grip, CompliantGrip, CompliantGripOptions, CompliantGripStatus, ContactState,
+    GripCommand, GripLinearization,
 };
 use orchard_model::{ActuatorVector, HandModel};
 use serde::Serialize;
 
 use super::ExperimentError;
 
-/// How a closed hand squeezes its object.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct SqueezeOptions {
-    /// The squeeze command past first contact, rad: the actuator with the fastest closing
-    /// speed of the gesture's synergy moves this far, the others in proportion.
-    pub squeeze_rad: f64,
-    pub grip: CompliantGripOptions,
-}
-
-impl Default for SqueezeOptions {
-    fn default() -> Self {
-        SqueezeOptions {
-            squeeze_rad: 0.1,
-            grip: CompliantGripOptions::default(),
-        }
-    }
-}
+/// How a closed hand squeezes its object: the one definition, in grasp synthesis
+/// (`orchard_planning::squeeze`), so that the experiments hold the grip the plan judged.
+pub use orchard_planning::squeeze::SqueezeOptions;
 
 /// A closed hand holding its object: the grasp problem, where the actuators first touched and
 /// the squeeze, and the compliant grip that results.
@@ -96,41 +84,21 @@ impl HeldGrasp {
                 ),
             ));
         }
-        if !(options.squeeze_rad.is_finite() && options.squeeze_rad >= 0.0) {
-            return Err(ExperimentError::invalid(
-                "squeeze_rad",
-                format!("must be finite and >= 0, got {}", options.squeeze_rad),
-            ));
-        }
-        let top = synergy
-            .as_slice()
-            .iter()
-            .fold(0.0_f64, |a, b| a.max(b.abs()));
-        let squeeze: Vec<f64> = synergy
-            .as_slice()
-            .iter()
-            .map(|v| {
-                if top > 0.0 {
-                    options.squeeze_rad * v / top
-                } else {
-                    0.0
-                }
-            })
-            .collect();
         let actuator_stiffness = servo
             .servo_stiffness()
             .actuator_stiffness()
             .as_slice()
             .to_vec();
-        let initial_penetration: Vec<f64> = gaps.iter().map(|g| -g).collect();
+        let command = orchard_planning::squeeze::grip_command(
+            synergy,
+            gaps,
+            &actuator_stiffness,
+            feedforward.clone(),
+            options,
+        )?;
+        let squeeze = command.squeeze.clone();
+        let initial_penetration = command.initial_penetration.clone().unwrap_or_default();
         let all: Vec<usize> = (0..problem.contacts().len()).collect();
-        let command = GripCommand {
-            squeeze: squeeze.clone(),
-            actuator_stiffness: actuator_stiffness.clone(),
-            feedforward_torque: feedforward.clone(),
-            initial_penetration: Some(initial_penetration.clone()),
-            extra_wrench: [0.0; 6],
-        };
         let grip = solve_grip(&problem, &command, &options.grip, &all, 1.0)?;
         Ok(HeldGrasp {
             problem,
@@ -358,13 +326,18 @@ impl LinearGrip {
     }
 
     /// The loaded contacts' margins (N) at the last evaluation; a separated contact (no
-    /// normal force) counts as margin 0 when it carried load in the solution.
+    /// normal force) counts as margin 0 when it carried load in the solution. A contact that
+    /// rests on its friction limit in the solution (it slid while the squeeze built up,
+    /// `ContactState::AtFrictionLimit`) slides with its friction force on the limit (its
+    /// secant stiffness is in the linear response): it is not watched for slip while it stays
+    /// loaded (margin `+inf`); the others are, and the object must stay held.
     pub fn margins(&self) -> Vec<f64> {
         self.grip
             .cone_margins(self.lambda.as_slice())
             .into_iter()
             .zip(&self.grip.contacts)
             .map(|(m, c)| match m {
+                Some(_) if c.state == ContactState::AtFrictionLimit => f64::INFINITY,
                 Some(m) => m,
                 None if c.normal_force > 0.0 => 0.0,
                 None => f64::INFINITY,

@@ -327,3 +327,85 @@ fn squeeze_of_the_wrong_length_is_an_error_naming_it() {
     let e = compliant_grip(&p, &cmd, &CompliantGripOptions::default()).unwrap_err();
     assert!(e.to_string().contains("command.squeeze"), "{e}");
 }
+
+/// The friction load `||(f_t, f_tau, m_n / e_n)||` of a contact, with `e_n` at its own force.
+fn friction_load(p: &GraspProblem, i: usize, c: &CompliantContact) -> (f64, f64) {
+    let pair = p.contact_hertz()[i].unwrap().pair;
+    let m = crate::analysis::model_at(&p.contacts()[i].model, &pair, c.normal_force).unwrap();
+    let load = match m {
+        ContactModel::Soft { e_n, .. } | ContactModel::Patch { e_n, .. } => {
+            c.wrench[0].hypot(c.wrench[1]).hypot(c.wrench[5] / e_n)
+        }
+        _ => c.wrench[0].hypot(c.wrench[1]),
+    };
+    (load, m.mu() * c.normal_force)
+}
+
+fn sliding() -> CompliantGripOptions {
+    CompliantGripOptions {
+        coulomb_sliding: true,
+        sliding_tolerance: 1e-7,
+        max_outer_iterations: 400,
+        ..CompliantGripOptions::default()
+    }
+}
+
+#[test]
+fn with_coulomb_sliding_a_contact_the_elastic_grip_overloads_rests_on_its_friction_limit() {
+    // Three fingers pushing along their normals, the weight across their plane, so that the
+    // tangential springs carry the weight unevenly.
+    let dirs = [
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(-0.3, 0.95, 0.0).normalize(),
+        Vector3::new(-0.3, -0.95, 0.0).normalize(),
+    ];
+    let mass = 0.1;
+    let g = Vector3::new(0.0, 0.0, -9.81);
+    let p = problem(&dirs, &[0.05, 0.05, 0.05], 0.3, mass, g);
+    let mut cmd = command(3, 0.0);
+    cmd.squeeze = vec![0.15, 0.05, 0.05];
+    let elastic = compliant_grip(&p, &cmd, &CompliantGripOptions::default()).unwrap();
+    assert!(
+        matches!(elastic.status, CompliantGripStatus::Slips { .. }),
+        "precondition: the elastic grip overloads a contact: {}",
+        elastic.status
+    );
+    let grip = compliant_grip(&p, &cmd, &sliding()).unwrap();
+    assert!(
+        matches!(
+            grip.status,
+            CompliantGripStatus::HoldsAtFrictionLimit { .. }
+        ),
+        "{}",
+        grip.status
+    );
+    // Coulomb: no contact carries more than mu f_n; those at the limit carry mu f_n.
+    for (i, c) in grip.contacts.iter().enumerate() {
+        let (load, limit) = friction_load(&p, i, c);
+        assert!(load <= limit * (1.0 + 1e-5), "{c:?}: {load} > {limit}");
+        if c.state == ContactState::AtFrictionLimit {
+            assert!(
+                (load - limit).abs() <= 1e-5 * limit,
+                "{c:?}: {load} vs {limit}"
+            );
+        }
+    }
+    // Equilibrium, summed independently from the reported wrenches.
+    let mut force = Vector3::zeros();
+    for (i, c) in grip.contacts.iter().enumerate() {
+        force += force_o(&p, i, c);
+    }
+    assert!((force + mass * g).norm() < 1e-8, "{force:?}");
+}
+
+#[test]
+fn with_coulomb_sliding_a_weight_above_the_squeezes_friction_finds_no_equilibrium() {
+    // Two opposed fingers: friction can hold at most 2 mu f_n; the weight is ten times that.
+    let dirs = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(-1.0, 0.0, 0.0)];
+    let f_n = spring_balance_force(0.05, LEVER, K_U);
+    let mu = 0.3;
+    let mass = 10.0 * 2.0 * mu * f_n / 9.81;
+    let p = problem(&dirs, &[LEVER; 2], mu, mass, Vector3::new(0.0, 0.0, -9.81));
+    let grip = compliant_grip(&p, &command(2, 0.05), &sliding()).unwrap();
+    assert!(!grip.status.holds(), "{}", grip.status);
+}
