@@ -24,10 +24,13 @@
 //!   what its servo gives, `K_u (s - du) + tau_ff` (`K_u` the proportional servo stiffness,
 //!   `s` the squeeze command, `tau_ff` an optional feed-forward torque).
 //!
-//! The stationarity conditions of a convex energy: solved by Newton's method (Levenberg
-//! damping when the Hessian `B^T K_t B + diag(0, K_u)`, `B = [-G^T, J A]`, is singular;
-//! backtracking on the residual norm), with the non-normal stiffnesses frozen per outer
-//! iteration and re-evaluated at the new normal forces until the normal forces settle.
+//! Without sliding, the stationarity conditions of a convex energy; with
+//! [`CompliantGripOptions::coulomb_sliding`], of a regularised Coulomb law (not an energy).
+//! Solved by Newton's method on the residual (Jacobian `B^T K_t B + diag(0, K_u)`,
+//! `B = [-G^T, J A]`, `K_t` the contacts' tangent, unsymmetric with sliding: LU, Levenberg
+//! damping when it is singular; backtracking on the residual norm), with the non-normal
+//! stiffnesses frozen per outer iteration and re-evaluated at the new normal forces until the
+//! normal forces settle.
 //! The solution is re-checked (force and actuator residuals) before it is reported; each
 //! contact is checked against its friction constraint (cone margin with the patch limits at
 //! its own force). The elastic model has no slip: a contact outside its cone is reported as
@@ -71,17 +74,17 @@ pub struct CompliantGripOptions {
     pub rolling_stiffness: bool,
     /// Whether a contact may slide (Coulomb) while the load builds up. Off: the contacts are
     /// elastic in every transmitted component and a contact outside its friction constraint is
-    /// reported as slipping ([`CompliantGripStatus::Slips`]). On: a contact whose elastic
-    /// friction load (`||(f_t, f_tau, m_n / e_n)||`) would exceed `mu f_n` slides until it
-    /// rests on its friction limit, its friction components scaled onto the limit along the
-    /// direction of its deformation (a secant stiffness, re-evaluated with the other
-    /// stiffnesses until they settle: loading taken as proportional, from first contact to the
-    /// load); the grip then holds with those contacts at their limit
+    /// reported as slipping ([`CompliantGripStatus::Slips`]). On: the friction components
+    /// (`f_t`, `f_tau`, `m_n`) follow a regularised Coulomb law: the elastic friction load
+    /// `L = ||(f_t, f_tau, m_n / e_n)||` is scaled by `(1 + (L / mu f_n)^8)^(-1/8)`, so the
+    /// friction force never exceeds `mu f_n` and tends to it, along the direction of the
+    /// contact's deformation, as the contact slides (loading taken as proportional, from first
+    /// contact to the load: no history). A contact whose elastic load exceeds `mu f_n` has
+    /// slid onto its limit; the grip then holds with those contacts at their limit
     /// ([`CompliantGripStatus::HoldsAtFrictionLimit`]), or finds no equilibrium.
     pub coulomb_sliding: bool,
     /// With sliding, the stiffnesses have settled when none changes by more than this
-    /// fraction (the secant iteration onto the friction limits converges linearly); a contact
-    /// on its limit may miss it by ten times this fraction of its normal force.
+    /// fraction.
     pub sliding_tolerance: f64,
 }
 
@@ -259,7 +262,8 @@ impl CompliantGrip {
     pub fn linearization(&self) -> Option<GripLinearization> {
         let k = &self.tangent;
         let s = &self.g * k * self.g.transpose();
-        let s_inv = s.clone().cholesky()?.inverse();
+        // LU, not Cholesky: with sliding contacts the tangent is not symmetric.
+        let s_inv = s.clone().try_inverse()?;
         let kgt = k * self.g.transpose();
         let kja = k * &self.ja;
         let x_u = &s_inv * (&self.g * &kja);
@@ -308,37 +312,10 @@ impl CompliantGrip {
 /// and the torsion `m_n`.
 const FRICTION_COMPONENTS: [usize; 3] = [0, 1, 5];
 
-/// The factor in (0, 1] on a contact's elastic friction components (stiffnesses `k`,
-/// deformations `delta`, both in the model's component order) that puts its friction load
-/// `||(f_t, f_tau, m_n / e_n)||` on `mu f_n` (1 when it is within).
-fn friction_scale(
-    model: &ContactModel,
-    pair: &HertzPair,
-    f_n: f64,
-    k: &[f64],
-    delta: &[f64],
-) -> f64 {
-    let m = crate::analysis::model_at(model, pair, f_n).unwrap_or(*model);
-    let mut w = [0.0; 6];
-    for (j, &c) in m.components().iter().enumerate() {
-        if FRICTION_COMPONENTS.contains(&c) {
-            w[c] = k[j] * delta[j];
-        }
-    }
-    let load = match m {
-        ContactModel::Frictionless => 0.0,
-        ContactModel::Point { .. } => w[0].hypot(w[1]),
-        ContactModel::Soft { e_n, .. } | ContactModel::Patch { e_n, .. } => {
-            w[0].hypot(w[1]).hypot(w[5] / e_n)
-        }
-    };
-    let limit = m.mu() * f_n;
-    if load > limit && load > 0.0 {
-        (limit / load).clamp(1e-12, 1.0)
-    } else {
-        1.0
-    }
-}
+/// The exponent `p` of the regularised Coulomb law of [`CompliantGripOptions::coulomb_sliding`]:
+/// at the elastic load equal to the limit the friction force is `2^(-1/p)` = 0.917 of it, at
+/// twice the limit 0.9997 of the limit.
+const SLIDING_SHARPNESS: f64 = 8.0;
 
 struct Layout {
     /// Per contact: column offset, number of components, index of the normal component.
@@ -467,6 +444,18 @@ pub fn compliant_grip(
             .collect()
     };
     let mut stiff: Vec<Vec<f64>> = (0..contacts.len()).map(|i| stiff_at(i, 1.0)).collect();
+    // Per contact, the torsion length `e_n` of its friction limit at the force its stiffnesses
+    // were evaluated at (frozen with them; 0: no torsion component).
+    let e_n_at = |i: usize, f: f64| -> f64 {
+        let f = f.max(options.floor_force);
+        match crate::analysis::model_at(&layout.models[i], &pairs[i], f).unwrap_or(layout.models[i])
+        {
+            ContactModel::Soft { e_n, .. } | ContactModel::Patch { e_n, .. } => e_n,
+            _ => 0.0,
+        }
+    };
+    let mut e_n: Vec<f64> = (0..contacts.len()).map(|i| e_n_at(i, 1.0)).collect();
+    let mus: Vec<f64> = layout.models.iter().map(|m| m.mu()).collect();
 
     // State z = [x; du], start with the fingers half-way to the reference.
     let n = 6 + n_act;
@@ -474,7 +463,7 @@ pub fn compliant_grip(
     for a in 0..n_act {
         z[6 + a] = 0.5 * s[a];
     }
-    let eval = |z: &DVector<f64>, stiff: &[Vec<f64>]| {
+    let eval = |z: &DVector<f64>, stiff: &[Vec<f64>], e_n: &[f64]| {
         let x = z.rows(0, 6);
         let du = z.rows(6, n_act);
         let mut delta = &ja * du - g.transpose() * x;
@@ -482,17 +471,68 @@ pub fn compliant_grip(
             delta[off + kn] += delta0[i];
         }
         let mut lambda = DVector::zeros(m);
+        let mut sliding_ratio_out = vec![0.0; layout.contacts.len()];
         let mut tangent = DMatrix::zeros(m, m);
         for (i, &(off, len, kn)) in layout.contacts.iter().enumerate() {
             let dn = delta[off + kn];
             if dn > 0.0 {
                 let sq = dn.sqrt();
-                lambda[off + kn] = k_h[i] * dn * sq;
-                tangent[(off + kn, off + kn)] = 1.5 * k_h[i] * sq;
+                let f_n = k_h[i] * dn * sq;
+                let dfn = 1.5 * k_h[i] * sq;
+                lambda[off + kn] = f_n;
+                tangent[(off + kn, off + kn)] = dfn;
                 for j in 0..len {
                     if j != kn {
                         lambda[off + j] = stiff[i][j] * delta[off + j];
                         tangent[(off + j, off + j)] = stiff[i][j];
+                    }
+                }
+                if options.coulomb_sliding {
+                    // Regularised Coulomb: the elastic friction load L = ||(f_t, f_tau,
+                    // m_n / e_n)|| is scaled by g(r) = (1 + r^p)^(-1/p), r = L / (mu f_n), so
+                    // that the friction force stays below mu f_n and tends to it as the
+                    // contact slides (r >> 1); smooth, with its exact derivative (not
+                    // symmetric), so that Newton's method converges where a sharp return
+                    // mapping cycles between sticking and sliding.
+                    let comps = layout.models[i].components();
+                    let fric: Vec<(usize, f64)> = comps
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, c)| FRICTION_COMPONENTS.contains(c))
+                        .map(|(j, &c)| (j, if c == 5 { e_n[i] } else { 1.0 }))
+                        .filter(|(_, w)| *w > 0.0)
+                        .collect();
+                    let load = fric
+                        .iter()
+                        .map(|&(j, w)| (lambda[off + j] / w).powi(2))
+                        .sum::<f64>()
+                        .sqrt();
+                    let limit = mus[i] * f_n;
+                    if load > 0.0 && limit > 0.0 {
+                        let p = SLIDING_SHARPNESS;
+                        let r = load / limit;
+                        let q = 1.0 + r.powf(p);
+                        let g = q.powf(-1.0 / p);
+                        // dg/dr
+                        let dg = -r.powf(p - 1.0) * q.powf(-1.0 / p - 1.0);
+                        let v: Vec<f64> = fric.iter().map(|&(j, w)| lambda[off + j] / w).collect();
+                        // dr/d delta_n (through mu f_n)
+                        let dr_dn = -r / f_n * dfn;
+                        for (a, &(j, _)) in fric.iter().enumerate() {
+                            let e_j = lambda[off + j];
+                            for (b, &(l, wl)) in fric.iter().enumerate() {
+                                // dr/d delta_l = (v_l k_l / w_l) / (L mu f_n)
+                                let dr = v[b] * stiff[i][l] / (wl * load * limit);
+                                let mut d = e_j * dg * dr;
+                                if a == b {
+                                    d += g * stiff[i][j];
+                                }
+                                tangent[(off + j, off + l)] = d;
+                            }
+                            tangent[(off + j, off + kn)] = e_j * dg * dr_dn;
+                            lambda[off + j] = e_j * g;
+                        }
+                        sliding_ratio_out[i] = r;
                     }
                 }
             }
@@ -506,13 +546,11 @@ pub fn compliant_grip(
         for a in 0..n_act {
             grad[6 + a] = tau[a] - ku[a] * (s[a] - du[a]) - ffv[a];
         }
-        (delta, lambda, tangent, grad)
+        (delta, lambda, tangent, grad, sliding_ratio_out)
     };
     let merit = |grad: &DVector<f64>| grad.component_mul(&scale).norm();
 
     let mut iterations = 0;
-    // Per contact, the factor on its friction components' stiffness (1: sticks).
-    let mut sliding_scale = vec![1.0; contacts.len()];
     let mut converged = false;
     let mut settled = false;
     let mut last_reason = String::new();
@@ -520,7 +558,7 @@ pub fn compliant_grip(
         let mut mu = 0.0_f64;
         converged = false;
         for _ in 0..options.max_newton_iterations {
-            let (_, lambda, tangent, grad) = eval(&z, &stiff);
+            let (_, lambda, tangent, grad, _) = eval(&z, &stiff, &e_n);
             let sum_fn: f64 = layout
                 .contacts
                 .iter()
@@ -549,15 +587,15 @@ pub fn compliant_grip(
                         hd[(r, r)] += mu * hmax;
                     }
                 }
-                let Some(chol) = hd.cholesky() else {
+                let Some(step) = hd.lu().solve(&grad) else {
                     mu = if mu == 0.0 { 1e-12 } else { mu * 100.0 };
                     continue;
                 };
-                let step = -chol.solve(&grad);
+                let step = -step;
                 let mut t = 1.0;
                 for _ in 0..40 {
                     let zt = &z + t * &step;
-                    let (_, _, _, gt) = eval(&zt, &stiff);
+                    let (_, _, _, gt, _) = eval(&zt, &stiff, &e_n);
                     if merit(&gt) < phi * (1.0 - 1e-4 * t) {
                         z = zt;
                         accepted = true;
@@ -595,34 +633,19 @@ pub fn compliant_grip(
         }
         // Re-evaluate the non-normal stiffnesses at the new normal forces (and, with sliding,
         // scale a sliding contact's friction components onto its limit).
-        let (delta, lambda, _, _) = eval(&z, &stiff);
-        let mut new_scale = vec![1.0; contacts.len()];
+        let (_, lambda, _, _, _) = eval(&z, &stiff, &e_n);
         let new: Vec<Vec<f64>> = layout
             .contacts
             .iter()
             .enumerate()
-            .map(|(i, &(off, len, kn))| {
-                let f_n = lambda[off + kn];
-                let mut k = stiff_at(i, f_n);
-                if options.coulomb_sliding && f_n > 0.0 {
-                    let s = friction_scale(
-                        &layout.models[i],
-                        &pairs[i],
-                        f_n,
-                        &k,
-                        &delta.as_slice()[off..off + len],
-                    );
-                    new_scale[i] = s;
-                    for (j, &c) in layout.models[i].components().iter().enumerate() {
-                        if FRICTION_COMPONENTS.contains(&c) {
-                            k[j] *= s;
-                        }
-                    }
-                }
-                k
-            })
+            .map(|(i, &(off, _, kn))| stiff_at(i, lambda[off + kn]))
             .collect();
-        sliding_scale = new_scale;
+        e_n = layout
+            .contacts
+            .iter()
+            .enumerate()
+            .map(|(i, &(off, _, kn))| e_n_at(i, lambda[off + kn]))
+            .collect();
         let change = new
             .iter()
             .zip(&stiff)
@@ -648,7 +671,7 @@ pub fn compliant_grip(
         }
     }
     // Re-check the reported solution.
-    let (delta, lambda, tangent, grad) = eval(&z, &stiff);
+    let (delta, lambda, tangent, grad, sliding_ratio) = eval(&z, &stiff, &e_n);
     let gl = &g * &lambda;
     let equilibrium_residual = (gl + w).norm();
     let actuator_residual = grad.rows(6, n_act).norm();
@@ -675,9 +698,8 @@ pub fn compliant_grip(
         let (margin, state) = if f_n > 0.0 {
             let model = crate::analysis::model_at(&layout.models[i], &pairs[i], f_n)?;
             let margin = cone_margin(&model, &wrench);
-            let at_limit = options.coulomb_sliding
-                && sliding_scale[i] < 1.0
-                && margin > -10.0 * options.sliding_tolerance * f_n.max(1e-3);
+            // Sliding: the elastic friction load beyond the limit (regularised law).
+            let at_limit = options.coulomb_sliding && sliding_ratio[i] > 1.0;
             let state = if at_limit {
                 ContactState::AtFrictionLimit
             } else if margin > 0.0 {

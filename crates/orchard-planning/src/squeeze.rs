@@ -62,6 +62,8 @@ impl Default for SqueezeOptions {
                 coulomb_sliding: true,
                 sliding_tolerance: 1e-5,
                 max_outer_iterations: 200,
+                max_newton_iterations: 300,
+                tolerance: 1e-8,
                 ..CompliantGripOptions::default()
             },
         }

@@ -211,7 +211,7 @@ fn resolved_preshape_takes_each_angle_from_the_file_in_radians() {
         .iter()
         .find(|a| a.actuator == "thumb_swing")
         .unwrap();
-    assert!((swing.angle - (-60f64).to_radians()).abs() < 1e-15);
+    assert!((swing.angle - (-45f64).to_radians()).abs() < 1e-15);
 }
 
 #[test]

@@ -61,15 +61,13 @@ fn a_two_finger_pinch_of_the_cherry_tomato_touches_both_pads_without_penetrating
 }
 
 /// The issue's target pattern (fast: about 10 s in the test profile for the nine plans). Not yet
-/// met: a, b and f plan `stable` and g fails on geometry, but c, d, e, h and i end short of
-/// `stable` with the current gesture data, each with its reason (c, h: the thumb, abducted
-/// 60 deg, flexes toward the wrist and reaches its limits without touching; d: the squeezed
-/// grip finds no equilibrium under the weight; e: thumb_mcp would need about 4 times its stall
-/// torque; i: middle and ring touch only with the fingertip; docs/gestures.md, "What the grasp
-/// synthesis finds"); kept as the open target. Run with
+/// met: a, b, d, f, h and i plan `stable` and g fails on geometry, but c and e end short of
+/// `stable` with the current gesture data, each with its reason (c: the squeezed grip finds no
+/// equilibrium under the weight; e: thumb_mcp would need about 4 times its stall torque;
+/// docs/gestures.md, "What the grasp synthesis finds"); kept as the open target. Run with
 /// `cargo test -p orchard-planning --test synthesis -- --ignored`.
 #[test]
-#[ignore = "open target of the objects/gestures issue: c, d, e, h, i do not plan to stable yet"]
+#[ignore = "open target of the objects/gestures issue: c and e do not plan to stable yet"]
 fn table2_pattern_eight_groups_stable_and_the_branch_fails() {
     let model = orchard_hand();
     let lib = GestureLibrary::builtin();

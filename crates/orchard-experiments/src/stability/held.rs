@@ -328,8 +328,8 @@ impl LinearGrip {
     /// The loaded contacts' margins (N) at the last evaluation; a separated contact (no
     /// normal force) counts as margin 0 when it carried load in the solution. A contact that
     /// rests on its friction limit in the solution (it slid while the squeeze built up,
-    /// `ContactState::AtFrictionLimit`) slides with its friction force on the limit (its
-    /// secant stiffness is in the linear response): it is not watched for slip while it stays
+    /// `ContactState::AtFrictionLimit`) slides with its friction force on the limit (the
+    /// regularised law's tangent is in the linear response): it is not watched for slip while it stays
     /// loaded (margin `+inf`); the others are, and the object must stay held.
     pub fn margins(&self) -> Vec<f64> {
         self.grip
