@@ -30,7 +30,7 @@
 //!    sliding onto their friction limit where the squeeze pushes them obliquely). It must hold
 //!    under the weight within the stall torques and the bruise limit, and through each
 //!    1.8 m/s² case with the same command (the hand does not re-plan during the move), the
-//!    object moving at most 2 mm and 3 deg under each load. [`HeldGripModel::LightestGrip`]
+//!    object moving at most 5 mm and 5 deg under each load. [`HeldGripModel::LightestGrip`]
 //!    keeps the analysis' held grip instead (the lightest grip through the grasp stiffness,
 //!    [`JointStiffness`]).
 //! 6. **Score** ([`PlanObjective`]): by default the least cone margin (N) of the held grip

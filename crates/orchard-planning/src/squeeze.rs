@@ -42,7 +42,8 @@ pub struct SqueezeOptions {
     /// weight, from where the squeeze alone put it; under a dynamic case, from where it rests
     /// under the weight (motion from the fingers' compliance and from contacts sliding; the
     /// motion that the squeeze itself causes while the hand closes is grasp formation, not
-    /// slip).
+    /// slip). Default 5 mm, and 5 deg for the turn: the held criterion of the MuJoCo hold test
+    /// (README, the MuJoCo cross-check), so that both judge the same motion.
     pub max_object_shift_m: f64,
     /// The same for its rotation, rad.
     pub max_object_turn_rad: f64,
@@ -56,8 +57,8 @@ impl Default for SqueezeOptions {
     fn default() -> Self {
         SqueezeOptions {
             squeeze_rad: 0.05,
-            max_object_shift_m: 0.002,
-            max_object_turn_rad: 3f64.to_radians(),
+            max_object_shift_m: 0.005,
+            max_object_turn_rad: 5f64.to_radians(),
             grip: CompliantGripOptions {
                 coulomb_sliding: true,
                 sliding_tolerance: 1e-5,
