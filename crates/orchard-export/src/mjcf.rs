@@ -444,8 +444,12 @@ pub(crate) fn write_sections(x: &mut Xml, model: &HandModel, options: &MjcfOptio
     warnings
 }
 
-/// The `<compiler>` and `<option>` of every export.
-pub(crate) fn write_header(x: &mut Xml, options: &MjcfOptions) {
+/// The `<compiler>` and `<option>` of every export; `option_attrs` are added to `<option>`.
+pub(crate) fn write_header(
+    x: &mut Xml,
+    options: &MjcfOptions,
+    option_attrs: Vec<(&'static str, Val<'static>)>,
+) {
     x.comment("written by orchard-export from the orchard-hand model; SI units, radians");
     x.empty(
         "compiler",
@@ -455,7 +459,9 @@ pub(crate) fn write_header(x: &mut Xml, options: &MjcfOptions) {
             ("inertiafromgeom", "false".into()),
         ],
     );
-    x.empty("option", vec![("timestep", options.timestep.into())]);
+    let mut attrs = vec![("timestep", options.timestep.into())];
+    attrs.extend(option_attrs);
+    x.empty("option", attrs);
 }
 
 /// The MJCF of `model` fixed at the world origin (see the module docs).
@@ -468,7 +474,7 @@ pub fn to_mjcf(model: &HandModel, options: &MjcfOptions) -> Result<Exported, Exp
     }
     let mut x = Xml::new();
     x.open("mujoco", vec![("model", model.name().into())]);
-    write_header(&mut x, options);
+    write_header(&mut x, options, vec![]);
     x.open("worldbody", vec![]);
     let mut warnings = write_bodies(&mut x, model, options, vec![]);
     x.close();

@@ -12,7 +12,17 @@
 //! hand-object contact: the sliding coefficient of the pad/object material pair of
 //! `data/materials.toml` (the planner's pair), the torsional coefficient `3 pi a / 16` (the
 //! soft-finger torsion length of a patch of radius a, the largest planned patch), no rolling
-//! friction, `condim="4"`.
+//! friction, `condim="4"`, and `solref` = (2 timesteps, 1): the stiffest contact MuJoCo
+//! integrates stably (its default time constant, 0.02 s, lets the servos' squeeze sink into the
+//! contact and the pinched cherry tomato slide out under its weight). The `<option>` has
+//! `cone="elliptic"` (the planner's circular Coulomb cone, not MuJoCo's default pyramid) and
+//! `impratio` = [`IMPRATIO`] (stiffer friction constraints, less creep of a held object).
+//!
+//! Moving the base: MuJoCo's contacts with a moved mocap body (and its children) miss the
+//! base's velocity (the solver sees no motion of the hand, so friction holds the object still
+//! in the world); to accelerate the hand with an object in it, make the root a free body welded
+//! to a mocap target (as `python/tests/test_mujoco_hold.py` does) rather than moving the mocap
+//! base itself.
 //!
 //! Initial state: the keyframe `grasp` holds the planned joint positions (`qpos`, in MuJoCo's
 //! joint order), the object's pose, and `ctrl` = the planned actuator positions plus
@@ -166,12 +176,20 @@ pub fn mujoco_joint_order(model: &HandModel) -> Vec<String> {
     out
 }
 
+/// `<option impratio>` of a scene: frictional over normal constraint impedance, so that the
+/// soft friction constraints creep less under a sustained tangential load.
+pub const IMPRATIO: f64 = 10.0;
+
+/// The object's contact time constant (`solref`) in timesteps: 2, MuJoCo's stable minimum.
+pub const CONTACT_TIMECONST_STEPS: f64 = 2.0;
+
 fn shape_geoms(
     x: &mut Xml,
     name: &str,
     frame: &Isometry3<f64>,
     shape: &Shape,
     friction: [f64; 2],
+    timestep: f64,
     count: &mut usize,
 ) -> Result<(), ExportError> {
     let mut attrs = pos_quat(frame);
@@ -195,7 +213,7 @@ fn shape_geoms(
         }
         Shape::Compound(parts) => {
             for (p, s) in parts {
-                shape_geoms(x, name, &(frame * p), s, friction, count)?;
+                shape_geoms(x, name, &(frame * p), s, friction, timestep, count)?;
             }
             return Ok(());
         }
@@ -207,6 +225,10 @@ fn shape_geoms(
         ("friction", nums([friction[0], friction[1], 0.0]).into()),
         ("condim", "4".into()),
         ("priority", "1".into()),
+        (
+            "solref",
+            nums([CONTACT_TIMECONST_STEPS * timestep, 1.0]).into(),
+        ),
     ];
     a.append(&mut attrs);
     x.empty("geom", a);
@@ -242,7 +264,11 @@ fn scene_mjcf(
             format!("{} {} {}", model.name(), plan.gesture, plan.object).into(),
         )],
     );
-    write_header(&mut x, options);
+    write_header(
+        &mut x,
+        options,
+        vec![("cone", "elliptic".into()), ("impratio", IMPRATIO.into())],
+    );
     x.open("worldbody", vec![]);
     let mut root = pos_quat(world_from_hand);
     root.push(("mocap", "true".into()));
@@ -278,6 +304,7 @@ fn scene_mjcf(
         &Isometry3::identity(),
         shape,
         friction,
+        options.timestep,
         &mut count,
     )?;
     x.close();
