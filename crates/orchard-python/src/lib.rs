@@ -218,6 +218,60 @@ fn library_of(path: Option<PathBuf>) -> PyResult<GestureLibrary> {
     }
 }
 
+/// `orchard_kinematics::kapandji::kapandji_test`: the Kapandji opposition test of the thumb
+/// (`tolerance_m`: the distance at which the thumb tip touches a landmark, m); the report as
+/// JSON text (the CLI's `kapandji --json`).
+#[pyfunction]
+#[pyo3(signature = (model=None, tolerance_m=None))]
+fn kapandji_json(
+    py: Python<'_>,
+    model: Option<&Model>,
+    tolerance_m: Option<f64>,
+) -> PyResult<String> {
+    let model = model_or_builtin(model);
+    let mut options = orchard_kinematics::kapandji::KapandjiOptions::default();
+    if let Some(t) = tolerance_m {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(input_error(format!("tolerance_m: must be > 0, got {t}")));
+        }
+        options.tolerance = t;
+    }
+    let report = py
+        .allow_threads(|| orchard_kinematics::kapandji::kapandji_test(&model, &options))
+        .map_err(input_error)?;
+    json(&report)
+}
+
+/// `orchard_kinematics::workspace`: the fingertip workspaces sampled with `samples_per_finger`
+/// Halton samples per finger and their voxel volumes at `resolution_m` (m); the volume report
+/// as JSON text (the CLI's `workspace --json` field `volumes`).
+#[pyfunction]
+#[pyo3(signature = (model=None, samples_per_finger=100_000, resolution_m=0.002))]
+fn workspace_volumes_json(
+    py: Python<'_>,
+    model: Option<&Model>,
+    samples_per_finger: u64,
+    resolution_m: f64,
+) -> PyResult<String> {
+    use orchard_kinematics::workspace::{sample_workspaces, Sampling, WorkspaceOptions};
+    let model = model_or_builtin(model);
+    if samples_per_finger == 0 || samples_per_finger > 100_000_000 {
+        return Err(input_error(format!(
+            "samples_per_finger: must be in [1, 1e8], got {samples_per_finger}"
+        )));
+    }
+    let options = WorkspaceOptions {
+        sampling: Sampling::Halton { samples_per_finger },
+        ..WorkspaceOptions::default()
+    };
+    let volumes = py
+        .allow_threads(|| {
+            sample_workspaces(&model, &options, &|_| {}).and_then(|w| w.volumes(resolution_m))
+        })
+        .map_err(input_error)?;
+    json(&volumes)
+}
+
 /// Summaries of the objects of a file (default: the built-in `data/objects.toml`), JSON text.
 #[pyfunction]
 #[pyo3(signature = (path=None))]
@@ -346,6 +400,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load_model, m)?)?;
     m.add_function(wrap_pyfunction!(analyze_grasp_json, m)?)?;
     m.add_function(wrap_pyfunction!(objects_json, m)?)?;
+    m.add_function(wrap_pyfunction!(kapandji_json, m)?)?;
+    m.add_function(wrap_pyfunction!(workspace_volumes_json, m)?)?;
     m.add_function(wrap_pyfunction!(gestures_json, m)?)?;
     m.add_function(wrap_pyfunction!(plan_gesture_json, m)?)?;
     m.add_function(wrap_pyfunction!(batch_rows_json, m)?)?;

@@ -168,3 +168,35 @@ def test_ray_batch_with_two_local_workers_equals_the_single_process_batch(
     assert summary["rows"] == len(single)
     assert not ray.is_initialized()
     assert untimed(oh.read_batch(out)) == untimed(single)
+
+
+def test_kapandji_equals_the_cli_json_and_scores_the_passed_levels():
+    r = oh.kapandji()
+    out = subprocess.run([cli(), "--json", "kapandji"], check=True, capture_output=True,
+                         text=True).stdout
+    assert r == json.loads(out)
+    # The score is the highest level L such that levels 1..L all pass.
+    passed = [lvl["pass"] for lvl in r["levels"]]
+    expected = next((i for i, p in enumerate(passed) if not p), len(passed))
+    assert r["score"] == expected
+
+
+def test_workspace_volumes_equal_the_cli_json(tmp_path):
+    v = oh.workspace_volumes(samples_per_finger=2000, resolution_m=0.004)
+    out = subprocess.run([cli(), "--json", "workspace", "--samples", "2000", "--resolution-mm", "4",
+                          "--out", str(tmp_path)], check=True, capture_output=True, text=True).stdout
+    assert v == json.loads(out)["volumes"]
+    with pytest.raises(oh.InputError, match="samples_per_finger"):
+        oh.workspace_volumes(samples_per_finger=0)
+
+
+def test_an_exported_mjcf_hand_loads_with_the_same_fk(tmp_path):
+    path = tmp_path / "hand.xml"
+    subprocess.run([cli(), "export", "mjcf", "--out", str(path)], check=True, capture_output=True)
+    a, b = oh.builtin_hand(), oh.load_model(path)
+    assert b.nq == a.nq and b.joint_names == a.joint_names
+    q = np.linspace(-0.1, 0.4, a.nq)
+    pa, pb = a.fk(q), b.fk(q)
+    for link, T in pa.items():
+        if link in pb:
+            np.testing.assert_allclose(pb[link][:3, 3], T[:3, 3], atol=1e-9)

@@ -24,6 +24,8 @@ __all__ = [
     "builtin_hand",
     "load_model",
     "analyze_grasp",
+    "kapandji",
+    "workspace_volumes",
     "objects",
     "gestures",
     "plan_gesture",
@@ -116,6 +118,24 @@ def analyze_grasp(grasp: Union[Dict[str, Any], PathLike]) -> Dict[str, Any]:
     else:
         out = _native.analyze_grasp_json(path=os.fspath(grasp))
     return json.loads(out)
+
+
+def kapandji(model: Optional[Model] = None, tolerance_m: Optional[float] = None) -> Dict[str, Any]:
+    """The Kapandji opposition test of the thumb (``orchard_kinematics::kapandji``): score and
+    per-level results, the same dict as ``orchard-hand kapandji --json`` (``tolerance_m``: the
+    touch distance, m; default the library's)."""
+    native = None if model is None else model._native
+    return json.loads(_native.kapandji_json(native, tolerance_m))
+
+
+def workspace_volumes(
+    model: Optional[Model] = None, samples_per_finger: int = 100_000, resolution_m: float = 0.002
+) -> Dict[str, Any]:
+    """Fingertip workspace volumes (``orchard_kinematics::workspace``): Halton samples per finger,
+    voxel volumes at ``resolution_m`` (m, m³ in the result), the same dict as the ``volumes`` of
+    ``orchard-hand workspace --samples N --resolution-mm R --json``."""
+    native = None if model is None else model._native
+    return json.loads(_native.workspace_volumes_json(native, samples_per_finger, resolution_m))
 
 
 def objects(path: Optional[PathLike] = None) -> List[Dict[str, Any]]:

@@ -51,6 +51,14 @@ def analyze_grasp(grasp: Union[Dict[str, Any], PathLike]) -> Dict[str, Any]:
     """The grasp analysis of a grasp in the grasp JSON format (dict or path), as
     ``orchard-hand grasp analyze FILE --json`` prints it (SI; contacts in the object frame O)."""
 
+def kapandji(model: Optional[Model] = None, tolerance_m: Optional[float] = None) -> Dict[str, Any]:
+    """The Kapandji test (``orchard-hand kapandji --json``)."""
+
+def workspace_volumes(
+    model: Optional[Model] = None, samples_per_finger: int = 100_000, resolution_m: float = 0.002
+) -> Dict[str, Any]:
+    """Fingertip workspace volumes (the ``volumes`` of ``orchard-hand workspace --json``)."""
+
 def objects(path: Optional[PathLike] = None) -> List[Dict[str, Any]]:
     """Object summaries (``orchard-hand objects --json``)."""
 
