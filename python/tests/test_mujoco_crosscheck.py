@@ -11,8 +11,6 @@ missing).
 """
 
 import json
-import os
-import subprocess
 import tempfile
 import unittest
 from pathlib import Path
@@ -20,7 +18,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[2]
+import sys
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a file or by discovery
+from orchard_program import ROOT, run  # noqa: E402
 HANDS = {
     "orchard": None,
     "allegro": ROOT / "tests/data/urdf/allegro_hand_r.urdf",
@@ -28,21 +28,6 @@ HANDS = {
 }
 CONFIGS = 20
 TOLERANCE_M = 1e-9
-
-
-def program():
-    exe = os.environ.get("ORCHARD_HAND")
-    if exe:
-        return exe
-    exe = ROOT / "target/debug/orchard-hand"
-    if not exe.exists():
-        subprocess.run(["cargo", "build", "-q", "-p", "orchard-cli"], cwd=ROOT, check=True)
-    return str(exe)
-
-
-def run(args):
-    out = subprocess.run([program(), *args], cwd=ROOT, check=True, capture_output=True, text=True)
-    return out.stdout
 
 
 def model_args(hand):

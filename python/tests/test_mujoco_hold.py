@@ -43,7 +43,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[2]
+import sys
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a file or by discovery
+from orchard_program import ROOT, program  # noqa: E402
 # Table 2 of the paper (`orchard-hand grasp plan --table2`): group -> (gesture, object).
 TABLE2 = {
     "a": ("two_finger_pinch", "cherry_tomato_26"),
@@ -69,16 +71,6 @@ HELD_DEG = 5.0
 TRACKING_M = 1e-3
 DIRECTIONS = [("+x", [1, 0, 0]), ("-x", [-1, 0, 0]), ("+y", [0, 1, 0]),
               ("-y", [0, -1, 0]), ("+z", [0, 0, 1]), ("-z", [0, 0, -1])]
-
-
-def program():
-    exe = os.environ.get("ORCHARD_HAND")
-    if exe:
-        return exe
-    exe = ROOT / "target/debug/orchard-hand"
-    if not exe.exists():
-        subprocess.run(["cargo", "build", "-q", "-p", "orchard-cli"], cwd=ROOT, check=True)
-    return str(exe)
 
 
 def groups():
@@ -250,7 +242,7 @@ class TableTwoGraspsUnderBaseAcceleration(unittest.TestCase):
                 if kept:
                     settled.add(g)
                 elif stable:
-                    print(f"  MuJoCo drops the object during the settle; ours: stable  <- differ")
+                    print("  MuJoCo drops the object during the settle; ours: stable  <- differ")
                 for r, o in zip(records, ours):
                     self.assertTrue(r["sound"], f"{g} {r['label']}: unstable")
                     self.assertAlmostEqual(

@@ -22,7 +22,6 @@ set, else `target/debug/orchard-hand` (built with cargo when missing).
 import json
 import os
 import re
-import subprocess
 import tempfile
 import unittest
 import xml.etree.ElementTree as ET
@@ -36,24 +35,11 @@ except ImportError as e:  # the wheel is `pin`; see python/requirements.txt
     pin = None
     PIN_MISSING = f"pinocchio not importable ({e}); pip install -r python/requirements.txt"
 
-ROOT = Path(__file__).resolve().parents[2]
+import sys
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a file or by discovery
+from orchard_program import run  # noqa: E402
 CONFIGS = 20
 TOLERANCE_M = 1e-9
-
-
-def program():
-    exe = os.environ.get("ORCHARD_HAND")
-    if exe:
-        return exe
-    exe = ROOT / "target/debug/orchard-hand"
-    if not exe.exists():
-        subprocess.run(["cargo", "build", "-q", "-p", "orchard-cli"], cwd=ROOT, check=True)
-    return str(exe)
-
-
-def run(args):
-    out = subprocess.run([program(), *args], cwd=ROOT, check=True, capture_output=True, text=True)
-    return out.stdout
 
 
 def load_quietly(urdf_path, log_path):

@@ -170,7 +170,10 @@ fn halving_the_friction_of_a_held_grasp_fails_static_stability_as_slip() {
     // with sliding pads the halved friction cannot hold the weight at all) with its reason.
     match &r.failure {
         Some(StaticFailure::Slip { .. }) => assert!(!r.slips.is_empty(), "the slip is reported"),
-        other => assert!(format!("{other:?}").contains("Dropped"), "{other:?}"),
+        other => assert!(
+            matches!(other, Some(StaticFailure::Dropped { .. })),
+            "{other:?}"
+        ),
     }
 }
 

@@ -363,11 +363,20 @@ pub(crate) fn model_at(
     let patch = pair
         .at_force(force)
         .map_err(|e| GraspError::invalid("hertz", e.to_string()))?;
+    model_at_patch(model, &patch)
+}
+
+/// `model` (a soft or patch contact) with its torsion and rolling limits from `patch`; other
+/// models as they are.
+pub(crate) fn model_at_patch(
+    model: &ContactModel,
+    patch: &orchard_contact::HertzPatch,
+) -> Result<ContactModel, GraspError> {
     let m = match *model {
-        ContactModel::Soft { mu, .. } => soft_model_from_hertz(&patch, mu),
+        ContactModel::Soft { mu, .. } => soft_model_from_hertz(patch, mu),
         ContactModel::Patch {
             mu, rolling_factor, ..
-        } => patch_model_from_hertz(&patch, mu, rolling_factor),
+        } => patch_model_from_hertz(patch, mu, rolling_factor),
         other => Ok(other),
     };
     m.map_err(|e| GraspError::invalid("contact_limits", e.to_string()))

@@ -83,9 +83,6 @@ pub struct CompliantGripOptions {
     /// slid onto its limit; the grip then holds with those contacts at their limit
     /// ([`CompliantGripStatus::HoldsAtFrictionLimit`]), or finds no equilibrium.
     pub coulomb_sliding: bool,
-    /// With sliding, the stiffnesses have settled when none changes by more than this
-    /// fraction.
-    pub sliding_tolerance: f64,
 }
 
 impl Default for CompliantGripOptions {
@@ -98,7 +95,6 @@ impl Default for CompliantGripOptions {
             floor_force: 1e-3,
             rolling_stiffness: false,
             coulomb_sliding: false,
-            sliding_tolerance: 1e-6,
         }
     }
 }
@@ -308,6 +304,14 @@ impl CompliantGrip {
     }
 }
 
+/// What a contact's Newton solves hold fixed until the next update: the non-normal
+/// stiffnesses (the model's component order) and the torsion length `e_n` of its friction
+/// limit (m; 0 without torsion), from its Hertz patch at the force of the last update.
+struct Frozen {
+    k: Vec<f64>,
+    e_n: f64,
+}
+
 /// The wrench components `[f_t f_tau f_n m_t m_tau m_n]` that friction limits: `f_t`, `f_tau`
 /// and the torsion `m_n`.
 const FRICTION_COMPONENTS: [usize; 3] = [0, 1, 5];
@@ -427,11 +431,13 @@ pub fn compliant_grip(
     let ffv = DVector::from_column_slice(&ff);
 
     // Per contact, the non-normal stiffnesses (diagonal, transmitted components).
-    let stiff_at = |i: usize, f: f64| -> Vec<f64> {
+    // Per contact, from its Hertz patch at the force of the last update: the non-normal
+    // stiffnesses, and the torsion length `e_n` of its friction limit (0: no torsion).
+    let stiff_at = |i: usize, f: f64| -> Frozen {
         let f = f.max(options.floor_force);
         let patch = pairs[i].at_force(f).expect("positive force");
         let k6: Matrix6<f64> = contact_stiffness(&patch);
-        layout.models[i]
+        let k = layout.models[i]
             .components()
             .iter()
             .map(|&c| {
@@ -441,21 +447,29 @@ pub fn compliant_grip(
                     k6[(c, c)]
                 }
             })
-            .collect()
-    };
-    let mut stiff: Vec<Vec<f64>> = (0..contacts.len()).map(|i| stiff_at(i, 1.0)).collect();
-    // Per contact, the torsion length `e_n` of its friction limit at the force its stiffnesses
-    // were evaluated at (frozen with them; 0: no torsion component).
-    let e_n_at = |i: usize, f: f64| -> f64 {
-        let f = f.max(options.floor_force);
-        match crate::analysis::model_at(&layout.models[i], &pairs[i], f).unwrap_or(layout.models[i])
-        {
-            ContactModel::Soft { e_n, .. } | ContactModel::Patch { e_n, .. } => e_n,
+            .collect();
+        let e_n = match crate::analysis::model_at_patch(&layout.models[i], &patch) {
+            Ok(ContactModel::Soft { e_n, .. } | ContactModel::Patch { e_n, .. }) => e_n,
             _ => 0.0,
-        }
+        };
+        Frozen { k, e_n }
     };
-    let mut e_n: Vec<f64> = (0..contacts.len()).map(|i| e_n_at(i, 1.0)).collect();
+    let mut stiff: Vec<Frozen> = (0..contacts.len()).map(|i| stiff_at(i, 1.0)).collect();
     let mus: Vec<f64> = layout.models.iter().map(|m| m.mu()).collect();
+    // Per contact, its friction components (index in the model's components, and whether it
+    // is the torsion `m_n`).
+    let friction: Vec<Vec<(usize, bool)>> = layout
+        .models
+        .iter()
+        .map(|m| {
+            m.components()
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| FRICTION_COMPONENTS.contains(c))
+                .map(|(j, &c)| (j, c == 5))
+                .collect()
+        })
+        .collect();
 
     // State z = [x; du], start with the fingers half-way to the reference.
     let n = 6 + n_act;
@@ -463,7 +477,7 @@ pub fn compliant_grip(
     for a in 0..n_act {
         z[6 + a] = 0.5 * s[a];
     }
-    let eval = |z: &DVector<f64>, stiff: &[Vec<f64>], e_n: &[f64]| {
+    let eval = |z: &DVector<f64>, stiff: &[Frozen]| {
         let x = z.rows(0, 6);
         let du = z.rows(6, n_act);
         let mut delta = &ja * du - g.transpose() * x;
@@ -481,10 +495,11 @@ pub fn compliant_grip(
                 let dfn = 1.5 * k_h[i] * sq;
                 lambda[off + kn] = f_n;
                 tangent[(off + kn, off + kn)] = dfn;
+                let k = &stiff[i].k;
                 for j in 0..len {
                     if j != kn {
-                        lambda[off + j] = stiff[i][j] * delta[off + j];
-                        tangent[(off + j, off + j)] = stiff[i][j];
+                        lambda[off + j] = k[j] * delta[off + j];
+                        tangent[(off + j, off + j)] = k[j];
                     }
                 }
                 if options.coulomb_sliding {
@@ -494,14 +509,17 @@ pub fn compliant_grip(
                     // contact slides (r >> 1); smooth, with its exact derivative (not
                     // symmetric), so that Newton's method converges where a sharp return
                     // mapping cycles between sticking and sliding.
-                    let comps = layout.models[i].components();
-                    let fric: Vec<(usize, f64)> = comps
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, c)| FRICTION_COMPONENTS.contains(c))
-                        .map(|(j, &c)| (j, if c == 5 { e_n[i] } else { 1.0 }))
-                        .filter(|(_, w)| *w > 0.0)
-                        .collect();
+                    // (component, weight): 1 for the forces, e_n for the torsion.
+                    let mut fric = [(0usize, 0.0f64); 3];
+                    let mut nf = 0;
+                    for &(j, torsion) in &friction[i] {
+                        let w = if torsion { stiff[i].e_n } else { 1.0 };
+                        if w > 0.0 {
+                            fric[nf] = (j, w);
+                            nf += 1;
+                        }
+                    }
+                    let fric = &fric[..nf];
                     let load = fric
                         .iter()
                         .map(|&(j, w)| (lambda[off + j] / w).powi(2))
@@ -515,17 +533,20 @@ pub fn compliant_grip(
                         let g = q.powf(-1.0 / p);
                         // dg/dr
                         let dg = -r.powf(p - 1.0) * q.powf(-1.0 / p - 1.0);
-                        let v: Vec<f64> = fric.iter().map(|&(j, w)| lambda[off + j] / w).collect();
+                        let mut v = [0.0; 3];
+                        for (b, &(l, wl)) in fric.iter().enumerate() {
+                            v[b] = lambda[off + l] / wl;
+                        }
                         // dr/d delta_n (through mu f_n)
                         let dr_dn = -r / f_n * dfn;
                         for (a, &(j, _)) in fric.iter().enumerate() {
                             let e_j = lambda[off + j];
                             for (b, &(l, wl)) in fric.iter().enumerate() {
                                 // dr/d delta_l = (v_l k_l / w_l) / (L mu f_n)
-                                let dr = v[b] * stiff[i][l] / (wl * load * limit);
+                                let dr = v[b] * k[l] / (wl * load * limit);
                                 let mut d = e_j * dg * dr;
                                 if a == b {
-                                    d += g * stiff[i][j];
+                                    d += g * k[j];
                                 }
                                 tangent[(off + j, off + l)] = d;
                             }
@@ -558,7 +579,7 @@ pub fn compliant_grip(
         let mut mu = 0.0_f64;
         converged = false;
         for _ in 0..options.max_newton_iterations {
-            let (_, lambda, tangent, grad, _) = eval(&z, &stiff, &e_n);
+            let (_, lambda, tangent, grad, _) = eval(&z, &stiff);
             let sum_fn: f64 = layout
                 .contacts
                 .iter()
@@ -595,7 +616,7 @@ pub fn compliant_grip(
                 let mut t = 1.0;
                 for _ in 0..40 {
                     let zt = &z + t * &step;
-                    let (_, _, _, gt, _) = eval(&zt, &stiff, &e_n);
+                    let (_, _, _, gt, _) = eval(&zt, &stiff);
                     if merit(&gt) < phi * (1.0 - 1e-4 * t) {
                         z = zt;
                         accepted = true;
@@ -633,35 +654,25 @@ pub fn compliant_grip(
         }
         // Re-evaluate the non-normal stiffnesses at the new normal forces (and, with sliding,
         // scale a sliding contact's friction components onto its limit).
-        let (_, lambda, _, _, _) = eval(&z, &stiff, &e_n);
-        let new: Vec<Vec<f64>> = layout
+        let (_, lambda, _, _, _) = eval(&z, &stiff);
+        let new: Vec<Frozen> = layout
             .contacts
             .iter()
             .enumerate()
             .map(|(i, &(off, _, kn))| stiff_at(i, lambda[off + kn]))
             .collect();
-        e_n = layout
-            .contacts
-            .iter()
-            .enumerate()
-            .map(|(i, &(off, _, kn))| e_n_at(i, lambda[off + kn]))
-            .collect();
         let change = new
             .iter()
             .zip(&stiff)
             .flat_map(|(a, b)| {
-                a.iter()
-                    .zip(b)
+                a.k.iter()
+                    .chain(std::iter::once(&a.e_n))
+                    .zip(b.k.iter().chain(std::iter::once(&b.e_n)))
                     .map(|(x, y)| (x - y).abs() / y.abs().max(1e-300))
             })
             .fold(0.0, f64::max);
         stiff = new;
-        let tolerance = if options.coulomb_sliding {
-            options.stiffness_tolerance.max(options.sliding_tolerance)
-        } else {
-            options.stiffness_tolerance
-        };
-        settled = change <= tolerance;
+        settled = change <= options.stiffness_tolerance;
         if outer + 1 == options.max_outer_iterations {
             converged = false;
             last_reason = format!(
@@ -671,7 +682,7 @@ pub fn compliant_grip(
         }
     }
     // Re-check the reported solution.
-    let (delta, lambda, tangent, grad, sliding_ratio) = eval(&z, &stiff, &e_n);
+    let (delta, lambda, tangent, grad, sliding_ratio) = eval(&z, &stiff);
     let gl = &g * &lambda;
     let equilibrium_residual = (gl + w).norm();
     let actuator_residual = grad.rows(6, n_act).norm();

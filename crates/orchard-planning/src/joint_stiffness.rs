@@ -50,18 +50,7 @@ impl JointStiffness {
             JointStiffness::Servo => {
                 let servo = servo_of(model)?;
                 let k = servo.servo_stiffness().joint_stiffness_uncoupled();
-                let k: Vec<f64> = k.as_slice().to_vec();
-                if let Some((i, v)) = k
-                    .iter()
-                    .enumerate()
-                    .find(|(_, v)| !(v.is_finite() && **v > 0.0))
-                {
-                    return Err(PlanningError::invalid(
-                        format!("joint_stiffness[{i}]"),
-                        format!("the servo gives {v} N m/rad; choose rigid or uniform"),
-                    ));
-                }
-                Ok(Some(k))
+                positive("joint_stiffness", k.as_slice().to_vec()).map(Some)
             }
         }
     }
@@ -80,24 +69,25 @@ impl JointStiffness {
             }
             JointStiffness::Servo => {
                 let servo = servo_of(model)?;
-                let k: Vec<f64> = servo
+                let k = servo
                     .servo_stiffness()
                     .actuator_stiffness()
                     .as_slice()
                     .to_vec();
-                if let Some((i, v)) = k
-                    .iter()
-                    .enumerate()
-                    .find(|(_, v)| !(v.is_finite() && **v > 0.0))
-                {
-                    return Err(PlanningError::invalid(
-                        format!("actuator_stiffness[{i}]"),
-                        format!("the servo gives {v} N m/rad; choose rigid or uniform"),
-                    ));
-                }
-                Ok(Some(k))
+                positive("actuator_stiffness", k).map(Some)
             }
         }
+    }
+}
+
+/// `k` when every value is finite and > 0; otherwise the error naming `field[i]`.
+fn positive(field: &str, k: Vec<f64>) -> Result<Vec<f64>, PlanningError> {
+    match k.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+        Some(i) => Err(PlanningError::invalid(
+            format!("{field}[{i}]"),
+            format!("the servo gives {} N m/rad; choose rigid or uniform", k[i]),
+        )),
+        None => Ok(k),
     }
 }
 

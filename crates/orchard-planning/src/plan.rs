@@ -51,13 +51,13 @@ use std::time::Instant;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3, Vector6};
 use orchard_contact::hertz::{patch_model_from_hertz, HertzBody, HertzPair, Surface};
-use orchard_contact::{Contact, ContactFrame, MaterialLibrary};
+use orchard_contact::{BruiseCheck, Contact, ContactFrame, HertzPatch, MaterialLibrary};
 use orchard_geometry::{self_collisions, GeometryModel, ObjectGeometry, Segment};
 use orchard_grasp::analysis::{
     analyze_grasp, AnalysisOptions, AnalysisParts, ContactLimits, GraspAnalysis,
 };
 use orchard_grasp::problem::{ContactHertz, GraspProblem, LoadCase};
-use orchard_grasp::{GfoStatus, InfeasibilityReason};
+use orchard_grasp::{CompliantGrip, GfoStatus, InfeasibilityReason};
 use orchard_kinematics::hand_jacobian::{hand_jacobian, HandContact};
 use orchard_kinematics::{forward_kinematics, KinematicsData};
 use orchard_model::{ActuatorVector, HandModel};
@@ -304,7 +304,8 @@ pub struct PlannedContact {
 pub struct PlannedHeldGrip {
     /// `"squeeze"` or `"lightest_grip"`.
     pub model: &'static str,
-    /// The compliant grip's status under the weight (`"holds"`, `"slips at ..."`).
+    /// Under the weight: the compliant grip's status (`"holds"`, ...) or why the object slipped, as
+    /// the plan judges it (squeeze); the force optimisation's status (lightest grip).
     pub verdict: String,
     /// Squeeze command per actuator (name to rad), for [`HeldGripModel::Squeeze`].
     pub squeeze: std::collections::BTreeMap<String, f64>,
@@ -403,13 +404,13 @@ struct Evaluation {
 struct Held {
     command: orchard_grasp::GripCommand,
     /// The squeeze alone (no load, no feed-forward).
-    reference: orchard_grasp::CompliantGrip,
-    weight: orchard_grasp::CompliantGrip,
-    /// Hertz peak pressure of each contact under the weight, Pa (0 when unloaded).
-    peak_pressures: Vec<Option<f64>>,
+    reference: CompliantGrip,
+    weight: CompliantGrip,
+    /// Each contact's Hertz patch under the weight (`None`: unloaded or no Hertz data).
+    patches: Vec<Option<HertzPatch>>,
     /// The most loaded actuator under the weight and its torque over its stall torque.
     peak_actuator: Option<(usize, f64)>,
-    cases: Vec<orchard_grasp::CompliantGrip>,
+    cases: Vec<CompliantGrip>,
 }
 
 fn better(a: &Evaluation, b: &Evaluation) -> bool {
@@ -1079,138 +1080,148 @@ fn judge(
     contacts: &[TouchContact],
     a: &GraspAnalysis,
 ) -> (PlanStatus, f64, f64, Option<Held>) {
-    let (status, score, tie) = judge_analysis(ctx, problem, a);
-    if !status.is_stable() {
-        return (status, score, tie, None);
-    }
-    let Some((stiffness, options)) = &ctx.squeeze else {
-        return (status, score, tie, None);
-    };
     let eps = a.epsilon_l1.unwrap_or(0.0);
-    let fail = |status: PlanStatus, held: Option<Held>| (status, f64::NEG_INFINITY, eps, held);
+    if let Some(status) = static_checks(problem, a) {
+        return (status, f64::NEG_INFINITY, eps, None);
+    }
+    let (status, least, held) = match &ctx.squeeze {
+        None => {
+            let (status, least) = lightest_grip_cases(a);
+            (status, least, None)
+        }
+        Some((stiffness, options)) => match hold(
+            problem,
+            contacts,
+            a,
+            &ctx.target.synergy,
+            stiffness,
+            options,
+        ) {
+            Ok(held) => {
+                let (status, least) = squeezed_checks(ctx, problem, options, &held);
+                (status, least, Some(held))
+            }
+            Err(e) => {
+                let detail = format!("the squeezed grip could not be solved: {e}");
+                let status = PlanStatus::Infeasible {
+                    reason: detail.clone(),
+                    cause: InfeasibleCause::StaticSlip { detail },
+                };
+                (status, f64::NEG_INFINITY, None)
+            }
+        },
+    };
+    // A failure keeps its least margin as its score (`-inf` where none was reached), so that
+    // failures of the lightest grip rank by how near they came to holding.
+    let (score, tie) = match (status.is_stable(), ctx.options.objective) {
+        (false, _) => (least, eps),
+        (true, PlanObjective::DynamicMargin) => (least, eps),
+        (true, PlanObjective::Epsilon) => (eps, least),
+    };
+    (status, score, tie, held)
+}
+
+/// The servos' squeeze of the candidate: the command, and its grip alone, under the weight and
+/// (when that holds) through each load case.
+fn hold(
+    problem: &GraspProblem,
+    contacts: &[TouchContact],
+    a: &GraspAnalysis,
+    synergy: &ActuatorVector,
+    stiffness: &[f64],
+    options: &SqueezeOptions,
+) -> Result<Held, PlanningError> {
     let gaps: Vec<f64> = contacts.iter().map(|t| t.gap).collect();
-    let command = match squeeze::grip_command(
-        &ctx.target.synergy,
+    let command = squeeze::grip_command(
+        synergy,
         &gaps,
         stiffness,
         squeeze::expected_actuator_torques(a),
         options,
-    ) {
-        Ok(c) => c,
-        Err(e) => {
-            let detail = format!("no squeeze command: {e}");
-            return fail(
-                PlanStatus::Infeasible {
-                    reason: detail.clone(),
-                    cause: InfeasibleCause::StaticSlip { detail },
-                },
-                None,
-            );
-        }
+    )?;
+    let reference = squeeze::squeeze_only(problem, &command, options)?;
+    let weight = squeeze::squeeze(problem, &command, options)?;
+    let cases = if slip(&weight, &reference, options).is_none() {
+        squeeze::hold_cases(problem, &command, options)?
+    } else {
+        Vec::new()
     };
-    let solve = || -> Result<Held, PlanningError> {
-        let reference = squeeze::squeeze_only(problem, &command, options)?;
-        let weight = squeeze::squeeze(problem, &command, options)?;
-        let cases = if weight.status.holds() && options.moved_too_far(&weight, &reference).is_none()
-        {
-            squeeze::hold_cases(problem, &command, options)?
-        } else {
-            Vec::new()
-        };
-        let peak_pressures = weight
-            .contacts
-            .iter()
-            .zip(problem.contact_hertz())
-            .map(|(c, h)| {
-                let h = h.as_ref()?;
-                if c.normal_force > 0.0 {
-                    h.pair
-                        .at_force(c.normal_force)
-                        .ok()
-                        .map(|p| p.peak_pressure_pa)
-                } else {
-                    Some(0.0)
-                }
-            })
-            .collect();
-        Ok(Held {
-            command: command.clone(),
-            reference,
-            peak_actuator: squeeze::peak_actuator_load(problem, &weight),
-            weight,
-            peak_pressures,
-            cases,
+    let patches = weight
+        .contacts
+        .iter()
+        .zip(problem.contact_hertz())
+        .map(|(c, h)| {
+            let h = h.as_ref().filter(|_| c.normal_force > 0.0)?;
+            h.pair.at_force(c.normal_force).ok()
         })
-    };
-    let held = match solve() {
-        Ok(h) => h,
-        Err(e) => {
-            let detail = format!("the squeezed grip could not be solved: {e}");
-            return fail(
-                PlanStatus::Infeasible {
-                    reason: detail.clone(),
-                    cause: InfeasibleCause::StaticSlip { detail },
-                },
-                None,
-            );
-        }
-    };
-    let moved = options.moved_too_far(&held.weight, &held.reference);
-    if !held.weight.status.holds() || moved.is_some() {
-        let detail = match moved {
-            Some(m) if held.weight.status.holds() => format!("the squeezed grip slips: {m}"),
-            _ => format!("the squeezed grip {}", held.weight.status),
+        .collect();
+    Ok(Held {
+        command,
+        reference,
+        peak_actuator: squeeze::peak_actuator_load(problem, &weight),
+        weight,
+        patches,
+        cases,
+    })
+}
+
+/// Why a squeezed grip has let the object slip: no equilibrium, a contact outside its friction
+/// constraint, or the object moved beyond the limits from where it was in `reference`.
+fn slip(
+    grip: &CompliantGrip,
+    reference: &CompliantGrip,
+    options: &SqueezeOptions,
+) -> Option<String> {
+    if !grip.status.holds() {
+        return Some(format!("the squeezed grip {}", grip.status));
+    }
+    options
+        .moved_too_far(grip, reference)
+        .map(|m| format!("the squeezed grip slips: {m}"))
+}
+
+/// The checks of the squeezed grip: under the weight (it holds, within the stall torques,
+/// without bruising), then through each load case; the status and the least cone margin (N).
+fn squeezed_checks(
+    ctx: &Context<'_>,
+    problem: &GraspProblem,
+    options: &SqueezeOptions,
+    held: &Held,
+) -> (PlanStatus, f64) {
+    let fail = |status| (status, f64::NEG_INFINITY);
+    if let Some(detail) = slip(&held.weight, &held.reference, options) {
+        return fail(PlanStatus::Infeasible {
+            reason: format!("under the weight, {detail}"),
+            cause: InfeasibleCause::StaticSlip { detail },
+        });
+    }
+    if let Some((k, load)) = held.peak_actuator.filter(|(_, load)| *load > 1.0) {
+        let actuator = ctx.model.actuators()[k].name.clone();
+        return fail(PlanStatus::Infeasible {
+            reason: format!(
+                "the squeezed grip needs {load:.2} times the stall torque of {actuator}"
+            ),
+            cause: InfeasibleCause::Actuator { actuator },
+        });
+    }
+    for ((patch, h), name) in held
+        .patches
+        .iter()
+        .zip(problem.contact_hertz())
+        .zip(problem.contact_names())
+    {
+        let allowable = h.as_ref().and_then(|h| h.allowable_pressure);
+        let (Some(patch), Some(allowable)) = (patch, allowable) else {
+            continue;
         };
-        return fail(
-            PlanStatus::Infeasible {
-                reason: format!("under the weight, {detail}"),
-                cause: InfeasibleCause::StaticSlip { detail },
-            },
-            Some(held),
-        );
-    }
-    if let Some((k, load)) = held.peak_actuator {
-        if load > 1.0 {
-            let actuator = ctx.model.actuators()[k].name.clone();
-            return fail(
-                PlanStatus::Infeasible {
-                    reason: format!(
-                        "the squeezed grip needs {load:.2} times the stall torque of {actuator}"
-                    ),
-                    cause: InfeasibleCause::Actuator { actuator },
-                },
-                Some(held),
-            );
-        }
-    }
-    // Bruising at the squeezed forces.
-    if let Some(allowable) = ctx.allowable {
-        for (p0, name) in held.peak_pressures.iter().zip(problem.contact_names()) {
-            if let Some(p0) = p0.filter(|p| *p > allowable) {
-                return fail(
-                    PlanStatus::Infeasible {
-                        reason: format!(
-                            "{name}: peak pressure {:.3} MPa of the squeezed grip above the \
-                             allowable {:.3} MPa",
-                            p0 * 1e-6,
-                            allowable * 1e-6
-                        ),
-                        cause: InfeasibleCause::Bruising {
-                            contact: name.clone(),
-                            peak_pressure: p0,
-                            allowable,
-                        },
-                    },
-                    Some(held),
-                );
-            }
+        if let Some(b) = patch.bruise_check(allowable).ok().filter(|b| b.bruised) {
+            return fail(bruising(name, &b, " of the squeezed grip"));
         }
     }
     let mut least = f64::INFINITY;
     for (grip, case) in held.cases.iter().zip(problem.load_cases()) {
         least = least.min(squeeze::least_margin(grip).unwrap_or(f64::NEG_INFINITY));
-        let moved = options.moved_too_far(grip, &held.weight);
-        if !grip.status.holds() || moved.is_some() {
+        if let Some(detail) = slip(grip, &held.weight, options) {
             let contacts = match &grip.status {
                 orchard_grasp::CompliantGripStatus::Slips { contacts }
                 | orchard_grasp::CompliantGripStatus::HoldsAtFrictionLimit { contacts } => {
@@ -1218,48 +1229,40 @@ fn judge(
                 }
                 _ => Vec::new(),
             };
-            let reason = match moved {
-                Some(m) if grip.status.holds() => {
-                    format!("{}: the squeezed grip slips: {m}", case.label)
-                }
-                _ => format!("{}: the squeezed grip {}", case.label, grip.status),
-            };
-            return (
-                PlanStatus::Infeasible {
-                    reason,
-                    cause: InfeasibleCause::DynamicSlip {
-                        case: case.label.clone(),
-                        contacts,
-                    },
+            return fail(PlanStatus::Infeasible {
+                reason: format!("{}: {detail}", case.label),
+                cause: InfeasibleCause::DynamicSlip {
+                    case: case.label.clone(),
+                    contacts,
                 },
-                f64::NEG_INFINITY,
-                eps,
-                Some(held),
-            );
+            });
         }
     }
-    let (score, tie) = match ctx.options.objective {
-        PlanObjective::DynamicMargin => (least, eps),
-        PlanObjective::Epsilon => (eps, least),
-    };
-    (PlanStatus::Stable, score, tie, Some(held))
+    (PlanStatus::Stable, least)
 }
 
-/// The checks of the analysis itself: closure, the forces under the weight, bruising, and (for
-/// [`HeldGripModel::LightestGrip`]) the analysis' held grip through the load cases.
-fn judge_analysis(
-    ctx: &Context<'_>,
-    problem: &GraspProblem,
-    a: &GraspAnalysis,
-) -> (PlanStatus, f64, f64) {
-    let eps = a.epsilon_l1.unwrap_or(0.0);
+/// The bruising status of contact `name` (`what`: which grip, for the reason).
+fn bruising(name: &str, b: &BruiseCheck, what: &str) -> PlanStatus {
+    PlanStatus::Infeasible {
+        reason: format!(
+            "{name}: peak pressure {:.3} MPa{what} above the allowable {:.3} MPa",
+            b.p0_pa * 1e-6,
+            b.allowable_pa * 1e-6
+        ),
+        cause: InfeasibleCause::Bruising {
+            contact: name.to_string(),
+            peak_pressure: b.p0_pa,
+            allowable: b.allowable_pa,
+        },
+    }
+}
+
+/// The checks of the analysis itself, in order: closure, the forces under the weight,
+/// bruising at those forces (`None`: all pass).
+fn static_checks(problem: &GraspProblem, a: &GraspAnalysis) -> Option<PlanStatus> {
     if a.force_closure != Some(true) {
         let reason = status_text(&a.closure.status);
-        return (
-            PlanStatus::NotForceClosure { reason },
-            f64::NEG_INFINITY,
-            eps,
-        );
+        return Some(PlanStatus::NotForceClosure { reason });
     }
     // Static grip under the weight.
     let Some(Some(forces)) = &a.contact_forces else {
@@ -1280,43 +1283,23 @@ fn judge_analysis(
                 detail: detail.clone(),
             },
         };
-        return (
-            PlanStatus::Infeasible {
-                reason: format!("no contact forces hold the weight ({detail})"),
-                cause,
-            },
-            f64::NEG_INFINITY,
-            eps,
-        );
+        return Some(PlanStatus::Infeasible {
+            reason: format!("no contact forces hold the weight ({detail})"),
+            cause,
+        });
     };
-    for (c, name) in forces.iter().zip(problem.contact_names()) {
-        if let Some(b) = &c.bruise_check {
-            if b.bruised {
-                let allowable = ctx.allowable.unwrap_or(f64::NAN);
-                return (
-                    PlanStatus::Infeasible {
-                        reason: format!(
-                            "{name}: peak pressure {:.3} MPa above the allowable {:.3} MPa",
-                            b.p0_pa * 1e-6,
-                            allowable * 1e-6
-                        ),
-                        cause: InfeasibleCause::Bruising {
-                            contact: name.clone(),
-                            peak_pressure: b.p0_pa,
-                            allowable,
-                        },
-                    },
-                    f64::NEG_INFINITY,
-                    eps,
-                );
-            }
-        }
-    }
-    if ctx.squeeze.is_some() {
-        // The squeezed grip is judged by the caller.
-        return (PlanStatus::Stable, 0.0, eps);
-    }
-    // Dynamic cases through the held grip.
+    forces
+        .iter()
+        .zip(problem.contact_names())
+        .find_map(|(c, name)| {
+            let b = c.bruise_check.as_ref().filter(|b| b.bruised)?;
+            Some(bruising(name, b, ""))
+        })
+}
+
+/// [`HeldGripModel::LightestGrip`]: the analysis' held grip through the load cases; the status
+/// and the least cone margin (N).
+fn lightest_grip_cases(a: &GraspAnalysis) -> (PlanStatus, f64) {
     let mut least = f64::INFINITY;
     for case in &a.load_cases {
         let m = case
@@ -1332,43 +1315,36 @@ fn judge_analysis(
                 orchard_grasp::analysis::HoldVerdict::Slips { contacts } => contacts.clone(),
                 _ => Vec::new(),
             };
-            return (
-                PlanStatus::Infeasible {
-                    reason: format!("{}: the held grip {}", case.label, case.held_grip.verdict),
-                    cause: InfeasibleCause::DynamicSlip {
-                        case: case.label.clone(),
-                        contacts,
-                    },
+            let status = PlanStatus::Infeasible {
+                reason: format!("{}: the held grip {}", case.label, case.held_grip.verdict),
+                cause: InfeasibleCause::DynamicSlip {
+                    case: case.label.clone(),
+                    contacts,
                 },
-                least,
-                eps,
-            );
+            };
+            return (status, least);
         }
     }
-    let (score, tie) = match ctx.options.objective {
-        PlanObjective::DynamicMargin => (least, eps),
-        PlanObjective::Epsilon => (eps, least),
-    };
-    (PlanStatus::Stable, score, tie)
+    (PlanStatus::Stable, least)
 }
 
 /// The held grip of an evaluation under the weight, for the report.
 fn held_summary(ctx: &Context<'_>, e: &Evaluation) -> Option<PlannedHeldGrip> {
-    let model = ctx.model;
-    if let Some(h) = &e.held {
-        let problem_actuators = model.actuators();
+    if let (Some(h), Some((_, options))) = (&e.held, &ctx.squeeze) {
+        let actuators = ctx.model.actuators();
         let peak = h.peak_actuator;
         return Some(PlannedHeldGrip {
             model: "squeeze",
-            verdict: h.weight.status.to_string(),
-            squeeze: problem_actuators
+            verdict: slip(&h.weight, &h.reference, options)
+                .unwrap_or_else(|| h.weight.status.to_string()),
+            squeeze: actuators
                 .iter()
                 .zip(&h.command.squeeze)
                 .map(|(a, s)| (a.name.clone(), *s))
                 .collect(),
             total_normal_force: Some(h.weight.contacts.iter().map(|c| c.normal_force).sum()),
             least_cone_margin: squeeze::least_margin(&h.weight),
-            peak_actuator: peak.map(|(i, _)| problem_actuators[i].name.clone()),
+            peak_actuator: peak.map(|(i, _)| actuators[i].name.clone()),
             peak_actuator_load: peak.map(|(_, l)| l),
         });
     }
@@ -1433,10 +1409,13 @@ fn report(ctx: &Context<'_>, e: Evaluation, evaluations: usize, start: Instant) 
                 .as_ref()
                 .and_then(|h| h.weight.contacts.get(i))
                 .map(|c| c.normal_force);
-            let held_peak_pressure = e
-                .held
-                .as_ref()
-                .and_then(|h| h.peak_pressures.get(i).copied().flatten());
+            let held_peak_pressure = e.held.as_ref().map(|h| {
+                h.patches
+                    .get(i)
+                    .copied()
+                    .flatten()
+                    .map_or(0.0, |p| p.peak_pressure_pa)
+            });
             PlannedContact {
                 held_normal_force,
                 held_peak_pressure,
@@ -1455,48 +1434,43 @@ fn report(ctx: &Context<'_>, e: Evaluation, evaluations: usize, start: Instant) 
         })
         .collect();
     let held_grip = held_summary(ctx, &e);
-    let squeezed_cases = e.held.as_ref().filter(|h| !h.cases.is_empty()).map(|h| {
-        h.cases
+    let accelerations = dynamic_test_accelerations(ctx.options.dynamic_acceleration);
+    let load_cases: Vec<PlannedLoadCase> = match (&ctx.squeeze, &e.held, &e.analysis) {
+        // The squeezed grip through the cases, judged as the plan judges them (empty when the
+        // candidate failed before them).
+        (Some((_, options)), Some(h), Some(a)) => h
+            .cases
             .iter()
-            .zip(
-                e.analysis
-                    .as_ref()
-                    .map(|a| a.load_cases.as_slice())
-                    .unwrap_or_default(),
-            )
-            .zip(dynamic_test_accelerations(ctx.options.dynamic_acceleration))
-            .map(|((g, c), a_h)| PlannedLoadCase {
-                label: c.label.clone(),
-                acceleration_h: a_h.into(),
-                verdict: g.status.to_string(),
-                holds: g.status.holds(),
-                least_cone_margin: squeeze::least_margin(g),
-            })
-            .collect::<Vec<_>>()
-    });
-    let load_cases = squeezed_cases.clone().or_else(|| {
-        e.analysis.as_ref().map(|a| {
-            a.load_cases
-                .iter()
-                .zip(dynamic_test_accelerations(ctx.options.dynamic_acceleration))
-                .map(|(c, a_h)| PlannedLoadCase {
+            .zip(&a.load_cases)
+            .zip(accelerations)
+            .map(|((g, c), a_h)| {
+                let slipped = slip(g, &h.weight, options);
+                PlannedLoadCase {
                     label: c.label.clone(),
                     acceleration_h: a_h.into(),
-                    verdict: c.held_grip.verdict.to_string(),
-                    holds: matches!(
-                        c.held_grip.verdict,
-                        orchard_grasp::analysis::HoldVerdict::Holds
-                    ),
-                    least_cone_margin: c.held_grip.least_cone_margin,
-                })
-                .collect()
-        })
-    });
-    let load_cases = if ctx.squeeze.is_some() && squeezed_cases.is_none() {
-        // The squeeze was not held through the cases (the candidate failed before them).
-        Vec::new()
-    } else {
-        load_cases.unwrap_or_default()
+                    holds: slipped.is_none(),
+                    verdict: slipped.unwrap_or_else(|| g.status.to_string()),
+                    least_cone_margin: squeeze::least_margin(g),
+                }
+            })
+            .collect(),
+        (Some(_), _, _) => Vec::new(),
+        (None, _, Some(a)) => a
+            .load_cases
+            .iter()
+            .zip(accelerations)
+            .map(|(c, a_h)| PlannedLoadCase {
+                label: c.label.clone(),
+                acceleration_h: a_h.into(),
+                verdict: c.held_grip.verdict.to_string(),
+                holds: matches!(
+                    c.held_grip.verdict,
+                    orchard_grasp::analysis::HoldVerdict::Holds
+                ),
+                least_cone_margin: c.held_grip.least_cone_margin,
+            })
+            .collect(),
+        (None, _, None) => Vec::new(),
     };
     let dynamic_margin = if ctx.squeeze.is_some() {
         load_cases

@@ -61,7 +61,7 @@ impl Default for SqueezeOptions {
             max_object_turn_rad: 5f64.to_radians(),
             grip: CompliantGripOptions {
                 coulomb_sliding: true,
-                sliding_tolerance: 1e-5,
+                stiffness_tolerance: 1e-5,
                 max_outer_iterations: 200,
                 max_newton_iterations: 300,
                 tolerance: 1e-8,
@@ -169,17 +169,8 @@ pub fn grip_command(
     feedforward: Option<Vec<f64>>,
     options: &SqueezeOptions,
 ) -> Result<GripCommand, PlanningError> {
+    // The sizes are checked, by field, where the command is solved (`compliant_grip`).
     options.validate()?;
-    if synergy.len() != actuator_stiffness.len() {
-        return Err(PlanningError::invalid(
-            "actuator_stiffness",
-            format!(
-                "{} values for {} actuators",
-                actuator_stiffness.len(),
-                synergy.len()
-            ),
-        ));
-    }
     Ok(GripCommand {
         squeeze: squeeze_command(synergy, options.squeeze_rad),
         actuator_stiffness: actuator_stiffness.to_vec(),

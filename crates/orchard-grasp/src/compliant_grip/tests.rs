@@ -344,7 +344,7 @@ fn friction_load(p: &GraspProblem, i: usize, c: &CompliantContact) -> (f64, f64)
 fn sliding() -> CompliantGripOptions {
     CompliantGripOptions {
         coulomb_sliding: true,
-        sliding_tolerance: 1e-7,
+        stiffness_tolerance: 1e-7,
         max_outer_iterations: 400,
         ..CompliantGripOptions::default()
     }
