@@ -7,7 +7,7 @@ use orchard_geometry::GeometryModel;
 use orchard_model::builtin::orchard_hand;
 use orchard_object::{builtin_objects, find_object, Object};
 use orchard_planning::batch::{
-    batch_cells, batch_rows, existing_keys, gesture_names, read_batch_rows, run_batch,
+    batch_cells, batch_rows, existing_keys, gesture_names, parquet, read_batch_rows, run_batch,
     write_batch_rows, BatchFormat, BatchRow, BatchSpec, Shard,
 };
 use orchard_planning::gesture::GestureLibrary;
@@ -165,7 +165,7 @@ fn a_rerun_skips_the_rows_already_written_and_completes_a_cut_off_file() {
 }
 
 #[test]
-fn rows_written_as_csv_or_json_lines_read_back_unchanged() {
+fn rows_written_as_csv_json_lines_or_parquet_read_back_unchanged() {
     let row = BatchRow {
         cell: 3,
         object: "a, \"quoted\" name".into(),
@@ -195,7 +195,7 @@ fn rows_written_as_csv_or_json_lines_read_back_unchanged() {
         status: "stable".into(),
         ..row.clone()
     };
-    for name in ["w.csv", "w.jsonl"] {
+    for name in ["w.csv", "w.jsonl", "w.parquet"] {
         let p = temp(name);
         write_batch_rows(&p, &[row.clone(), other.clone()]).unwrap();
         assert_eq!(
@@ -217,7 +217,7 @@ fn bad_shards_gestures_and_formats_are_errors_that_name_the_field() {
         .to_string();
     assert!(e.starts_with("gestures:"), "{e}");
     assert_eq!(gesture_names(&library, &["all".into()]).unwrap().len(), 13);
-    let e = BatchFormat::from_path(std::path::Path::new("x.parquet"))
+    let e = BatchFormat::from_path(std::path::Path::new("x.xlsx"))
         .unwrap_err()
         .to_string();
     assert!(e.starts_with("out:"), "{e}");
@@ -232,4 +232,47 @@ fn bad_shards_gestures_and_formats_are_errors_that_name_the_field() {
         .unwrap_err()
         .to_string()
         .starts_with("gestures:"));
+}
+
+#[test]
+fn a_parquet_rerun_skips_the_rows_of_the_file_and_of_an_interrupted_runs_journal() {
+    let model = orchard_hand();
+    let library = GestureLibrary::builtin();
+    let mut one = spec(1, 1, Shard::ALL);
+    one.objects.truncate(1);
+    one.gestures.truncate(1);
+    let three = BatchSpec {
+        poses: 3,
+        ..one.clone()
+    };
+    let all = batch_rows(&model, &library, &three).unwrap();
+    let out = temp("resume.parquet");
+    let journal = parquet::journal_path(&out);
+    let _ = std::fs::remove_file(&journal);
+    let first = run_batch(&model, &library, &one, &out, |_, _| {}).unwrap();
+    assert_eq!((first.cells, first.evaluated), (1, 1));
+    assert!(!journal.exists(), "a finished run removes its journal");
+    assert_eq!(untimed(&read_batch_rows(&out).unwrap()), untimed(&all[..1]));
+    // An interrupted run of three poses: pose 1 finished, pose 2 cut off mid-line.
+    let line = serde_json::to_string(&all[1]).unwrap();
+    let cut = serde_json::to_string(&all[2]).unwrap();
+    std::fs::write(&journal, format!("{line}\n{}", &cut[..20])).unwrap();
+    assert_eq!(
+        existing_keys(&out, BatchFormat::Parquet).unwrap().len(),
+        2,
+        "the file's row and the journal's complete line"
+    );
+    let resumed = run_batch(&model, &library, &three, &out, |_, _| {}).unwrap();
+    assert_eq!((resumed.skipped, resumed.evaluated), (2, 1));
+    assert!(!journal.exists());
+    let rows = read_batch_rows(&out).unwrap();
+    assert_eq!(untimed(&rows), untimed(&all), "cell order, every row once");
+    // A file that is not Parquet is an error naming it, and the run writes nothing.
+    let junk = temp("junk.parquet");
+    std::fs::write(&junk, "not parquet").unwrap();
+    let e = run_batch(&model, &library, &one, &junk, |_, _| {})
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("out:") && e.contains("junk.parquet"), "{e}");
+    assert_eq!(std::fs::read_to_string(&junk).unwrap(), "not parquet");
 }

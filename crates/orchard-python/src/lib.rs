@@ -353,7 +353,7 @@ fn batch_rows_json(
     json(&rows)
 }
 
-/// `orchard_planning::batch::run_batch`: a batch into a CSV or JSON-lines file (resumable); the
+/// `orchard_planning::batch::run_batch`: a batch into a CSV, JSON-lines or Parquet file (resumable); the
 /// summary as JSON text.
 #[pyfunction]
 #[pyo3(signature = (out, objects=None, gestures=vec!["all".to_string()], poses=1, seed=0, shard="0/1", model=None, gesture_file=None))]
@@ -378,13 +378,13 @@ fn run_batch_json(
     json(&summary)
 }
 
-/// Reads a batch output file (CSV or JSON lines), rows as JSON text.
+/// Reads a batch output file (CSV, JSON lines or Parquet), rows as JSON text.
 #[pyfunction]
 fn read_batch_json(path: PathBuf) -> PyResult<String> {
     json(&batch::read_batch_rows(&path).map_err(input_error)?)
 }
 
-/// Writes rows (JSON text of a list of batch rows) to a CSV or JSON-lines file.
+/// Writes rows (JSON text of a list of batch rows) to a CSV, JSON-lines or Parquet file.
 #[pyfunction]
 fn write_batch_json(path: PathBuf, rows: &str) -> PyResult<()> {
     let rows: Vec<batch::BatchRow> = serde_json::from_str(rows).map_err(input_error)?;

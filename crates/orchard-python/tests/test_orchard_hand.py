@@ -151,11 +151,23 @@ def test_batch_file_is_resumable_and_equals_the_cli_batch(tmp_path, objects_file
     s2 = oh.batch(out, objects=objects_file, **SMALL)
     assert (s2["evaluated"], s2["skipped"]) == (0, len(single))
     assert untimed(oh.read_batch(out)) == untimed(single)
-    cli_out = tmp_path / "cli.csv"
-    subprocess.run([cli(), "batch", "--objects", str(objects_file), "--gestures",
-                    ",".join(SMALL["gestures"]), "--poses", "2", "--seed", "4", "--out",
-                    str(cli_out)], check=True, capture_output=True)
-    assert untimed(oh.read_batch(cli_out)) == untimed(single)
+    for name in ("cli.csv", "cli.parquet"):
+        cli_out = tmp_path / name
+        subprocess.run([cli(), "batch", "--objects", str(objects_file), "--gestures",
+                        ",".join(SMALL["gestures"]), "--poses", "2", "--seed", "4", "--out",
+                        str(cli_out)], check=True, capture_output=True)
+        assert untimed(oh.read_batch(cli_out)) == untimed(single)
+
+
+def test_a_parquet_batch_reads_the_same_in_pyarrow(tmp_path, objects_file, single):
+    pq = pytest.importorskip("pyarrow.parquet")
+    out = tmp_path / "rows.parquet"
+    oh.batch(out, objects=objects_file, **SMALL)
+    table = pq.read_table(out)
+    assert table.column_names == list(single[0].keys())
+    assert str(table.schema.field("cell").type) == "int64"
+    assert str(table.schema.field("reason").type) == "string"
+    assert untimed(table.to_pylist()) == untimed(single)
 
 
 def test_ray_batch_with_two_local_workers_equals_the_single_process_batch(
@@ -163,7 +175,7 @@ def test_ray_batch_with_two_local_workers_equals_the_single_process_batch(
     ray = pytest.importorskip("ray")
     from orchard_hand import ray_batch
 
-    out = tmp_path / "ray.csv"
+    out = tmp_path / "ray.parquet"
     summary = ray_batch.run(str(out), objects=str(objects_file), shards=2, num_cpus=2, **SMALL)
     assert summary["rows"] == len(single)
     assert not ray.is_initialized()

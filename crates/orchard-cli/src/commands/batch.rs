@@ -1,5 +1,5 @@
 //! `orchard-hand batch`: a grid of objects x gestures x sampled placements evaluated in
-//! parallel into a CSV or JSON-lines file, resumable (`orchard_planning::batch::run_batch`);
+//! parallel into a CSV, JSON-lines or Parquet file, resumable (`orchard_planning::batch::run_batch`);
 //! this module parses the flags, shows the progress bar and renders the summary.
 
 use std::path::PathBuf;
@@ -32,7 +32,7 @@ pub struct BatchArgs {
     /// Seed of the placement sampling.
     #[arg(long, value_name = "S", default_value_t = 0)]
     pub seed: u64,
-    /// Output file: `.csv` or `.jsonl`; rows already there are skipped.
+    /// Output file: `.csv`, `.jsonl` or `.parquet`; rows already there are skipped.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
 }

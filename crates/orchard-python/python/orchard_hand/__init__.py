@@ -207,7 +207,7 @@ def batch(
     shard: str = "0/1",
     model: Optional[Model] = None,
 ) -> Dict[str, Any]:
-    """A batch into ``out`` (``.csv`` or ``.jsonl``), resumable: cells already in the file are
+    """A batch into ``out`` (``.csv``, ``.jsonl`` or ``.parquet``), resumable: cells already in the file are
     skipped. Returns the summary (cells, skipped, evaluated, stable, elapsed_s, rate_per_s)."""
     return json.loads(
         _native.run_batch_json(
@@ -223,5 +223,5 @@ def batch(
 
 
 def read_batch(path: PathLike) -> List[Dict[str, Any]]:
-    """The rows of a batch output file (CSV or JSON lines), in file order."""
+    """The rows of a batch output file (CSV, JSON lines or Parquet), in file order."""
     return json.loads(_native.read_batch_json(os.fspath(path)))

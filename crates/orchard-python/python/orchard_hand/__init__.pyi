@@ -95,7 +95,7 @@ def batch(
     shard: str = "0/1",
     model: Optional[Model] = None,
 ) -> Dict[str, Any]:
-    """The batch into out (.csv or .jsonl), resumable; the summary."""
+    """The batch into out (.csv, .jsonl or .parquet), resumable; the summary."""
 
 def read_batch(path: PathLike) -> List[Dict[str, Any]]:
     """Rows of a batch output file."""

@@ -3,7 +3,7 @@
 The grid (object x gesture x pose) is split into ``--shards`` shards (shard ``i/n`` holds the
 cells whose index is ``i`` modulo ``n``); each shard is one Ray task that calls
 :func:`orchard_hand.batch_rows`; the driver merges the rows in cell order and writes them with
-the same writer as the single-process batch (``.csv`` or ``.jsonl`` by extension). The merged
+the same writer as the single-process batch (``.csv``, ``.jsonl`` or ``.parquet`` by extension). The merged
 file equals the single-process batch row for row (up to the per-row ``elapsed_s`` timing).
 
 Runs unchanged on a laptop (``ray.init()``, local) and on a cluster (``--address auto`` or
@@ -91,7 +91,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("--num-cpus", type=int, help="CPUs of the local Ray")
     p.add_argument("--cpus-per-task", type=int, default=1,
                    help="CPUs (and rayon threads) per shard task")
-    p.add_argument("--out", required=True, help="output file (.csv or .jsonl)")
+    p.add_argument("--out", required=True, help="output file (.csv, .jsonl or .parquet)")
     a = p.parse_args(argv)
     import orchard_hand
 

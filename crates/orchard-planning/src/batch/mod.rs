@@ -15,16 +15,18 @@
 //! grid partition it, so merging their rows in cell order gives the unsharded batch.
 //!
 //! # Output ([`run_batch`])
-//! One row ([`BatchRow`]) per cell, as CSV (`.csv`) or JSON lines (`.jsonl`/`.ndjson`) chosen by
-//! the extension, appended in chunks so that an interrupted run keeps what it finished. A rerun
-//! on the same file skips the cells whose rows are already there (keyed by object, gesture and
-//! pose; a cut-off last line is dropped first).
+//! One row ([`BatchRow`]) per cell, as CSV (`.csv`), JSON lines (`.jsonl`/`.ndjson`) or Parquet
+//! (`.parquet`) chosen by the extension; the columns are the row's fields, in order. Rows are
+//! written in chunks so that an interrupted run keeps what it finished: CSV and JSON lines are
+//! appended to, a Parquet output is rewritten once at the end from a journal (see [`parquet`]).
+//! A rerun on the same file skips the cells whose rows are already there (keyed by object,
+//! gesture and pose; a cut-off last line is dropped first).
 //!
 //! Units SI: N, Pa, s; offsets in m and rad, frame H.
 
 use std::collections::HashSet;
 use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -40,6 +42,11 @@ use crate::gesture_plan::plan_target;
 use crate::plan::{offset_pose, plan_grasp, GraspPlan, PlanOptions};
 use crate::search::{halton_offset, SearchOptions};
 use crate::PlanningError;
+
+pub mod parquet;
+mod text;
+
+use text::Text;
 
 /// Shard `index` of `count` (0-based): the cells whose index is `index` modulo `count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -153,7 +160,7 @@ pub struct BatchRow {
 
 impl BatchRow {
     /// The resume key.
-    pub fn key(&self) -> (String, String, usize) {
+    pub fn key(&self) -> RowKey {
         (self.object.clone(), self.gesture.clone(), self.pose)
     }
 
@@ -172,18 +179,20 @@ impl BatchRow {
 pub enum BatchFormat {
     Csv,
     JsonLines,
+    Parquet,
 }
 
 impl BatchFormat {
-    /// `.csv` or `.jsonl`/`.ndjson`; anything else is an error naming the path.
+    /// `.csv`, `.jsonl`/`.ndjson` or `.parquet`; anything else is an error naming the path.
     pub fn from_path(path: &Path) -> Result<Self, PlanningError> {
         match path.extension().and_then(|e| e.to_str()) {
             Some("csv") => Ok(BatchFormat::Csv),
             Some("jsonl") | Some("ndjson") => Ok(BatchFormat::JsonLines),
+            Some("parquet") => Ok(BatchFormat::Parquet),
             _ => Err(PlanningError::invalid(
                 "out",
                 format!(
-                    "{}: unknown output format (use .csv or .jsonl; Parquet is not supported)",
+                    "{}: unknown output format (use .csv, .jsonl or .parquet)",
                     path.display()
                 ),
             )),
@@ -422,153 +431,145 @@ pub fn batch_rows(
     Ok(ctx.evaluate_all(&batch_cells(spec)?))
 }
 
-const COLUMNS: [&str; 21] = [
-    "cell",
-    "object",
-    "gesture",
-    "pose",
-    "offset_x_m",
-    "offset_y_m",
-    "offset_z_m",
-    "rotation_x_rad",
-    "rotation_y_rad",
-    "rotation_z_rad",
-    "status",
-    "reason",
-    "contacts",
-    "force_closure",
-    "closure_margin",
-    "epsilon_l1",
-    "dynamic_margin",
-    "total_normal_force",
-    "max_normal_force",
-    "peak_pressure",
-    "elapsed_s",
-];
+/// The resume key of a row: object, gesture, pose.
+pub type RowKey = (String, String, usize);
 
-fn csv_field(s: &str) -> String {
-    let s = s.replace(['\n', '\r'], " ");
-    if s.contains([',', '"']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s
-    }
+/// How a column is stored.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum ColumnKind {
+    /// A non-negative integer.
+    Count,
+    Real,
+    Text,
+    Flag,
 }
 
-fn num(x: Option<f64>) -> String {
-    x.map_or_else(String::new, |v| format!("{v:e}"))
+/// One value of a row, typed as its column.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Cell<'a> {
+    Count(Option<usize>),
+    Real(Option<f64>),
+    Text(Option<&'a str>),
+    Flag(Option<bool>),
 }
 
-fn csv_line(r: &BatchRow) -> String {
-    let fields = [
-        r.cell.to_string(),
-        csv_field(&r.object),
-        csv_field(&r.gesture),
-        r.pose.to_string(),
-        format!("{:e}", r.offset_x_m),
-        format!("{:e}", r.offset_y_m),
-        format!("{:e}", r.offset_z_m),
-        format!("{:e}", r.rotation_x_rad),
-        format!("{:e}", r.rotation_y_rad),
-        format!("{:e}", r.rotation_z_rad),
-        csv_field(&r.status),
-        r.reason.as_deref().map_or_else(String::new, csv_field),
-        r.contacts.to_string(),
-        r.force_closure.map_or_else(String::new, |b| b.to_string()),
-        num(r.closure_margin),
-        num(r.epsilon_l1),
-        num(r.dynamic_margin),
-        num(r.total_normal_force),
-        num(r.max_normal_force),
-        num(r.peak_pressure),
-        format!("{:e}", r.elapsed_s),
-    ];
-    fields.join(",")
+/// A column of the output: its name (the [`BatchRow`] field), kind, whether it can be absent,
+/// and its value in a row.
+pub(crate) struct Column {
+    pub(crate) name: &'static str,
+    pub(crate) kind: ColumnKind,
+    pub(crate) optional: bool,
+    pub(crate) get: for<'a> fn(&'a BatchRow) -> Cell<'a>,
 }
 
-/// Splits one CSV line (quoted fields with doubled quotes; no newlines inside fields).
-fn csv_split(line: &str) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut field = String::new();
-    let mut quoted = false;
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match (c, quoted) {
-            ('"', true) if chars.peek() == Some(&'"') => {
-                field.push('"');
-                chars.next();
-            }
-            ('"', _) => quoted = !quoted,
-            (',', false) => out.push(std::mem::take(&mut field)),
-            (c, _) => field.push(c),
+macro_rules! column {
+    ($name:ident, Count) => {
+        Column {
+            name: stringify!($name),
+            kind: ColumnKind::Count,
+            optional: false,
+            get: |r| Cell::Count(Some(r.$name)),
         }
-    }
-    out.push(field);
-    out
+    };
+    ($name:ident, Real) => {
+        Column {
+            name: stringify!($name),
+            kind: ColumnKind::Real,
+            optional: false,
+            get: |r| Cell::Real(Some(r.$name)),
+        }
+    };
+    ($name:ident, Real?) => {
+        Column {
+            name: stringify!($name),
+            kind: ColumnKind::Real,
+            optional: true,
+            get: |r| Cell::Real(r.$name),
+        }
+    };
+    ($name:ident, Text) => {
+        Column {
+            name: stringify!($name),
+            kind: ColumnKind::Text,
+            optional: false,
+            get: |r| Cell::Text(Some(&r.$name)),
+        }
+    };
+    ($name:ident, Text?) => {
+        Column {
+            name: stringify!($name),
+            kind: ColumnKind::Text,
+            optional: true,
+            get: |r| Cell::Text(r.$name.as_deref()),
+        }
+    };
+    ($name:ident, Flag?) => {
+        Column {
+            name: stringify!($name),
+            kind: ColumnKind::Flag,
+            optional: true,
+            get: |r| Cell::Flag(r.$name),
+        }
+    };
 }
+
+/// The columns of every output format, in [`BatchRow`]'s field order: the one home of the
+/// row schema (CSV header and fields, Parquet schema).
+pub(crate) const COLUMNS: [Column; 21] = [
+    column!(cell, Count),
+    column!(object, Text),
+    column!(gesture, Text),
+    column!(pose, Count),
+    column!(offset_x_m, Real),
+    column!(offset_y_m, Real),
+    column!(offset_z_m, Real),
+    column!(rotation_x_rad, Real),
+    column!(rotation_y_rad, Real),
+    column!(rotation_z_rad, Real),
+    column!(status, Text),
+    column!(reason, Text?),
+    column!(contacts, Count),
+    column!(force_closure, Flag?),
+    column!(closure_margin, Real?),
+    column!(epsilon_l1, Real?),
+    column!(dynamic_margin, Real?),
+    column!(total_normal_force, Real?),
+    column!(max_normal_force, Real?),
+    column!(peak_pressure, Real?),
+    column!(elapsed_s, Real),
+];
 
 fn io_error(path: &Path, e: impl std::fmt::Display) -> PlanningError {
     PlanningError::invalid("out", format!("{}: {e}", path.display()))
 }
 
-/// The keys (object, gesture, pose) of the complete rows already in `path` (none if it does
-/// not exist). A last line without its newline (a cut-off write) is removed from the file.
-pub fn existing_keys(
-    path: &Path,
-    format: BatchFormat,
-) -> Result<HashSet<(String, String, usize)>, PlanningError> {
-    let mut keys = HashSet::new();
-    if !path.exists() {
-        return Ok(keys);
-    }
-    let text = std::fs::read_to_string(path).map_err(|e| io_error(path, e))?;
-    let complete = match text.rfind('\n') {
-        Some(i) => i + 1,
-        None => 0,
-    };
-    if complete < text.len() {
-        let f = OpenOptions::new()
-            .write(true)
-            .open(path)
-            .map_err(|e| io_error(path, e))?;
-        f.set_len(complete as u64).map_err(|e| io_error(path, e))?;
-    }
-    for (n, line) in BufReader::new(&text.as_bytes()[..complete])
-        .lines()
-        .enumerate()
-    {
-        let line = line.map_err(|e| io_error(path, e))?;
-        if line.trim().is_empty() {
-            continue;
+impl BatchFormat {
+    /// Where rows are appended during a run, and in which text format: the output itself for
+    /// CSV and JSON lines, the journal for Parquet ([`parquet::journal_path`]).
+    fn sink(self, out: &Path) -> (PathBuf, Text) {
+        match self {
+            BatchFormat::Csv => (out.to_path_buf(), Text::Csv),
+            BatchFormat::JsonLines => (out.to_path_buf(), Text::JsonLines),
+            BatchFormat::Parquet => (parquet::journal_path(out), Text::JsonLines),
         }
-        let bad = |what: &str| io_error(path, format!("line {}: {what}", n + 1));
-        match format {
-            BatchFormat::JsonLines => {
-                let row: BatchRow = serde_json::from_str(&line).map_err(|e| bad(&e.to_string()))?;
-                keys.insert(row.key());
-            }
-            BatchFormat::Csv => {
-                let f = csv_split(&line);
-                if n == 0 {
-                    if f != COLUMNS {
-                        return Err(bad("not a batch CSV header"));
-                    }
-                    continue;
-                }
-                if f.len() != COLUMNS.len() {
-                    return Err(bad("wrong number of fields"));
-                }
-                let pose = f[3].parse().map_err(|_| bad("pose is not an integer"))?;
-                keys.insert((f[1].clone(), f[2].clone(), pose));
-            }
-        }
+    }
+}
+
+/// The keys of the complete rows already in `path` (none if it does not exist). For CSV and
+/// JSON lines a last line without its newline (a cut-off write) is removed from the file; for
+/// Parquet the rows of the file and of its journal count (see [`parquet`]).
+pub fn existing_keys(path: &Path, format: BatchFormat) -> Result<HashSet<RowKey>, PlanningError> {
+    let (sink, text) = format.sink(path);
+    let mut keys = text.keys_after_repair(&sink)?;
+    if format == BatchFormat::Parquet && path.exists() {
+        keys.extend(parquet::read(path)?.iter().map(BatchRow::key));
     }
     Ok(keys)
 }
 
-/// Runs the spec's shard into `out` (CSV or JSON lines by extension), skipping the cells whose
-/// rows are already there; `progress(done, total)` is called after each chunk (total: the
-/// cells to evaluate now).
+/// Runs the spec's shard into `out` (CSV, JSON lines or Parquet by extension), skipping the
+/// cells whose rows are already there; `progress(done, total)` is called after each chunk
+/// (total: the cells to evaluate now).
 pub fn run_batch(
     model: &HandModel,
     library: &GestureLibrary,
@@ -593,14 +594,16 @@ pub fn run_batch(
         })
         .cloned()
         .collect();
-    let fresh = !out.exists() || std::fs::metadata(out).map(|m| m.len() == 0).unwrap_or(true);
+    let (sink, text) = format.sink(out);
+    let fresh = std::fs::metadata(&sink).map_or(true, |m| m.len() == 0);
     let mut file: File = OpenOptions::new()
         .create(true)
         .append(true)
-        .open(out)
-        .map_err(|e| io_error(out, e))?;
-    if fresh && format == BatchFormat::Csv {
-        writeln!(file, "{}", COLUMNS.join(",")).map_err(|e| io_error(out, e))?;
+        .open(&sink)
+        .map_err(|e| io_error(&sink, e))?;
+    if fresh {
+        file.write_all(text.preamble().as_bytes())
+            .map_err(|e| io_error(&sink, e))?;
     }
     let chunk = (rayon::current_num_threads() * 8).max(8);
     let mut evaluated = 0;
@@ -608,22 +611,29 @@ pub fn run_batch(
     progress(0, todo.len());
     for part in todo.chunks(chunk) {
         let rows = ctx.evaluate_all(part);
-        let mut text = String::new();
+        let mut lines = String::new();
         for r in &rows {
             stable += usize::from(r.status == "stable");
-            match format {
-                BatchFormat::Csv => text.push_str(&csv_line(r)),
-                BatchFormat::JsonLines => {
-                    text.push_str(&serde_json::to_string(r).map_err(|e| io_error(out, e))?)
-                }
-            }
-            text.push('\n');
+            lines.push_str(&text.line(r, &sink)?);
         }
-        file.write_all(text.as_bytes())
+        file.write_all(lines.as_bytes())
             .and_then(|_| file.flush())
-            .map_err(|e| io_error(out, e))?;
+            .map_err(|e| io_error(&sink, e))?;
         evaluated += rows.len();
         progress(evaluated, todo.len());
+    }
+    drop(file);
+    if format == BatchFormat::Parquet {
+        let mut rows = if out.exists() {
+            parquet::read(out)?
+        } else {
+            Vec::new()
+        };
+        let journal = std::fs::read_to_string(&sink).map_err(|e| io_error(&sink, e))?;
+        rows.extend(text.parse(&journal, &sink)?);
+        rows.sort_by_key(|r| r.cell);
+        parquet::write(out, &rows)?;
+        std::fs::remove_file(&sink).map_err(|e| io_error(&sink, e))?;
     }
     let elapsed_s = start.elapsed().as_secs_f64();
     Ok(BatchSummary {
@@ -642,67 +652,87 @@ pub fn run_batch(
     })
 }
 
-/// Writes `rows` to `path` (CSV or JSON lines by extension), replacing the file: the writer of
-/// merged shards.
+/// Writes `rows` to `path` (CSV, JSON lines or Parquet by extension), replacing the file: the
+/// writer of merged shards.
 pub fn write_batch_rows(path: &Path, rows: &[BatchRow]) -> Result<(), PlanningError> {
-    let format = BatchFormat::from_path(path)?;
-    let mut text = String::new();
-    if format == BatchFormat::Csv {
-        text.push_str(&COLUMNS.join(","));
-        text.push('\n');
-    }
+    let text = match BatchFormat::from_path(path)? {
+        BatchFormat::Parquet => return parquet::write(path, rows),
+        BatchFormat::Csv => Text::Csv,
+        BatchFormat::JsonLines => Text::JsonLines,
+    };
+    let mut out = text.preamble();
     for r in rows {
-        match format {
-            BatchFormat::Csv => text.push_str(&csv_line(r)),
-            BatchFormat::JsonLines => {
-                text.push_str(&serde_json::to_string(r).map_err(|e| io_error(path, e))?)
-            }
-        }
-        text.push('\n');
+        out.push_str(&text.line(r, path)?);
     }
-    std::fs::write(path, text).map_err(|e| io_error(path, e))
+    std::fs::write(path, out).map_err(|e| io_error(path, e))
 }
 
-/// Reads the rows of a batch output file (CSV or JSON lines by extension), in file order.
+/// Reads the rows of a batch output file (CSV, JSON lines or Parquet by extension), in file
+/// order.
 pub fn read_batch_rows(path: &Path) -> Result<Vec<BatchRow>, PlanningError> {
-    let format = BatchFormat::from_path(path)?;
-    let text = std::fs::read_to_string(path).map_err(|e| io_error(path, e))?;
-    let mut rows = Vec::new();
-    for (n, line) in text.lines().enumerate() {
-        if line.trim().is_empty() || (format == BatchFormat::Csv && n == 0) {
-            continue;
-        }
-        let bad = |what: String| io_error(path, format!("line {}: {what}", n + 1));
-        let row = match format {
-            BatchFormat::JsonLines => serde_json::from_str(line).map_err(|e| bad(e.to_string()))?,
-            BatchFormat::Csv => {
-                let f = csv_split(line);
-                if f.len() != COLUMNS.len() {
-                    return Err(bad("wrong number of fields".into()));
-                }
-                let obj: serde_json::Map<String, serde_json::Value> = COLUMNS
-                    .iter()
-                    .zip(&f)
-                    .map(|(k, v)| (k.to_string(), csv_value(k, v)))
-                    .collect();
-                serde_json::from_value(serde_json::Value::Object(obj))
-                    .map_err(|e| bad(e.to_string()))?
-            }
-        };
-        rows.push(row);
-    }
-    Ok(rows)
+    let text = match BatchFormat::from_path(path)? {
+        BatchFormat::Parquet => return parquet::read(path),
+        BatchFormat::Csv => Text::Csv,
+        BatchFormat::JsonLines => Text::JsonLines,
+    };
+    let content = std::fs::read_to_string(path).map_err(|e| io_error(path, e))?;
+    text.parse(&content, path)
 }
 
-fn csv_value(column: &str, v: &str) -> serde_json::Value {
-    use serde_json::Value;
-    match column {
-        "object" | "gesture" | "status" => Value::String(v.to_string()),
-        "reason" if v.is_empty() => Value::Null,
-        "reason" => Value::String(v.to_string()),
-        _ if v.is_empty() => Value::Null,
-        "force_closure" => Value::Bool(v == "true"),
-        "cell" | "pose" | "contacts" => v.parse::<u64>().map_or(Value::Null, Value::from),
-        _ => v.parse::<f64>().map_or(Value::Null, Value::from),
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_column_is_a_row_field_of_its_kind_and_optionality_in_field_order() {
+        let row = BatchRow {
+            cell: 1,
+            object: "o".into(),
+            gesture: "g".into(),
+            pose: 2,
+            offset_x_m: 0.0,
+            offset_y_m: 0.0,
+            offset_z_m: 0.0,
+            rotation_x_rad: 0.0,
+            rotation_y_rad: 0.0,
+            rotation_z_rad: 0.0,
+            status: "s".into(),
+            reason: None,
+            contacts: 3,
+            force_closure: None,
+            closure_margin: None,
+            epsilon_l1: None,
+            dynamic_margin: None,
+            total_normal_force: None,
+            max_normal_force: None,
+            peak_pressure: None,
+            elapsed_s: 0.0,
+        };
+        let json = serde_json::to_value(&row).unwrap();
+        assert_eq!(json.as_object().unwrap().len(), COLUMNS.len());
+        // serde writes a struct's fields in declaration order.
+        let line = serde_json::to_string(&row).unwrap();
+        let at: Vec<usize> = COLUMNS
+            .iter()
+            .map(|c| line.find(&format!("\"{}\":", c.name)).expect(c.name))
+            .collect();
+        assert!(at.windows(2).all(|w| w[0] < w[1]), "{line}");
+        for c in &COLUMNS {
+            let cell = (c.get)(&row);
+            let kind = match cell {
+                Cell::Count(_) => ColumnKind::Count,
+                Cell::Real(_) => ColumnKind::Real,
+                Cell::Text(_) => ColumnKind::Text,
+                Cell::Flag(_) => ColumnKind::Flag,
+            };
+            assert_eq!(kind, c.kind, "{}", c.name);
+            let absent = matches!(
+                cell,
+                Cell::Count(None) | Cell::Real(None) | Cell::Text(None) | Cell::Flag(None)
+            );
+            // In this row every optional field is None and every other one is present.
+            assert_eq!(absent, c.optional, "{}", c.name);
+            assert_eq!(json[c.name].is_null(), c.optional, "{}", c.name);
+        }
     }
 }
