@@ -129,6 +129,10 @@ class GraspSceneStartsInThePlannedGrasp(unittest.TestCase):
         mujoco.mj_resetDataKeyframe(m, d, m.key("grasp").id)
         mujoco.mj_forward(m, d)
         plan = scene["plan"]
+        # The hand's free base starts on its mocap target, so the weld starts unstretched.
+        palm, target = m.body("palm").id, m.body("hand_target").id
+        np.testing.assert_allclose(d.xpos[palm], d.mocap_pos[m.body_mocapid[target]], atol=1e-12)
+        np.testing.assert_allclose(d.xquat[palm], d.mocap_quat[m.body_mocapid[target]], atol=1e-12)
         for name, value in plan["configuration"].items():
             self.assertEqual(d.qpos[m.jnt_qposadr[m.joint(name).id]], value, name)
         obj = [g for g in range(m.ngeom) if m.geom_bodyid[g] == m.body("object").id]

@@ -4,10 +4,10 @@ For each Table 2 group, the scene of `orchard-hand export mjcf --gesture G --obj
 (its report carries the plan it was made from: `status` and `load_cases`, the same as
 `orchard-hand grasp plan --gesture G --object O --json`) is simulated in MuJoCo:
 
-1. The base. MuJoCo's contacts with a moved mocap body miss its velocity (friction then holds
-   the object still in the world while the hand moves away), so the hand's root body `palm` is
-   made a free body welded (`solref` 5 ms) to a mocap target placed where the exported mocap base
-   was; the target is what moves.
+1. The base. The exported scene's hand root `palm` is a free body welded (`solref` 5 ms) to the
+   mocap body `hand_target` (a mocap body moved by hand would carry no velocity into its
+   contacts, and friction would hold the object still in the world while the hand moves away);
+   the target is what moves.
 2. Settling, from the keyframe `grasp` (planned joints, `ctrl` = planned actuator positions plus
    the held grip's squeeze), gravity on: for 1 s the object is held kinematically at its
    planned pose (its free joint's position reset and velocity zeroed every step) while the
@@ -65,7 +65,6 @@ COAST_S = 0.1
 HOLD_S = 1.0
 SETTLE_S = 0.5
 NOT_EJECTED_M = 10e-3
-WELD_SOLREF = (0.005, 1.0)
 HELD_M = 5e-3
 HELD_DEG = 5.0
 TRACKING_M = 1e-3
@@ -88,37 +87,13 @@ def export_scene(gesture, obj):
 
 
 class Scene:
-    """An exported scene with its hand welded to a mocap target, in the keyframe `grasp`."""
+    """An exported scene in its keyframe `grasp`: the hand's root `palm` is a free body welded to
+    the mocap target `hand_target`."""
 
     def __init__(self, text):
-        exported = mujoco.MjModel.from_xml_string(text)
-        key = exported.key("grasp")
-        spec = mujoco.MjSpec.from_string(text)
-        for k in list(spec.keys):
-            spec.delete(k)
-        palm = spec.body("palm")
-        palm.mocap = False
-        palm.add_freejoint(name="hand_base")
-        spec.worldbody.add_body(name="hand_target", mocap=True, pos=palm.pos, quat=palm.quat)
-        spec.add_equality(
-            type=mujoco.mjtEq.mjEQ_WELD, name1="hand_target", name2="palm",
-            objtype=mujoco.mjtObj.mjOBJ_BODY, solref=list(WELD_SOLREF),
-            # anchor 0, relative pose identity (palm frame = target frame), torque scale 1
-            data=[0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1],
-        )
-        m = self.model = spec.compile()
+        m = self.model = mujoco.MjModel.from_xml_string(text)
         d = self.data = mujoco.MjData(m)
-        for j in range(exported.njnt):
-            name = mujoco.mj_id2name(exported, mujoco.mjtObj.mjOBJ_JOINT, j)
-            n = 7 if exported.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE else 1
-            src, dst = exported.jnt_qposadr[j], m.jnt_qposadr[m.joint(name).id]
-            d.qpos[dst:dst + n] = key.qpos[src:src + n]
-        base = m.jnt_qposadr[m.joint("hand_base").id]
-        d.qpos[base:base + 3] = key.mpos[:3]
-        d.qpos[base + 3:base + 7] = key.mquat[:4]
-        d.mocap_pos[0], d.mocap_quat[0] = key.mpos[:3], key.mquat[:4]
-        for a in range(exported.nu):
-            d.ctrl[m.actuator(mujoco.mj_id2name(exported, mujoco.mjtObj.mjOBJ_ACTUATOR, a)).id] = key.ctrl[a]
+        mujoco.mj_resetDataKeyframe(m, d, m.key("grasp").id)
         mujoco.mj_forward(m, d)
         self.palm, self.obj = m.body("palm").id, m.body("object").id
         j = m.joint("object").id

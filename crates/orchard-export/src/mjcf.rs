@@ -4,8 +4,8 @@
 //!   origin (`pos`, `quat` in MuJoCo's `w x y z` order) in its parent body; the joint as a
 //!   `hinge` (revolute, continuous: `limited="false"`) or `slide` (prismatic) at the body origin
 //!   with the model's axis and `range`; fixed joints give a body without a joint. The root body
-//!   (hand frame H) is a child of the world at the origin (world = H), or the mocap base of a
-//!   scene ([`crate::scene`]);
+//!   (hand frame H) is a child of the world at the origin (world = H), or in a scene
+//!   ([`crate::scene`]) a free body welded to a mocap target;
 //! - `<inertial>` from [`crate::inertia::link_inertia`] (`fullinertia` about the centre of mass in
 //!   the link axes); the compiler's `inertiafromgeom="false"`, so geoms add no mass;
 //! - geoms: every collision primitive (capsules by `fromto`, spheres, boxes, cylinders) named
@@ -165,12 +165,14 @@ fn point(p: &Point3<f64>) -> String {
 }
 
 /// Writes the hand's `<body>` tree (the root body and everything below it); `root_attrs` are
-/// added to the root body (its `pos`/`quat`, `mocap`). Returns warnings.
+/// added to the root body (its `pos`/`quat`, `mocap`), and `root_free_joint` names a free joint
+/// of the root body (a hand that moves as a whole). Returns warnings.
 pub(crate) fn write_bodies(
     x: &mut Xml,
     model: &HandModel,
     options: &MjcfOptions,
     root_attrs: Vec<(&'static str, Val<'static>)>,
+    root_free_joint: Option<&str>,
 ) -> Vec<String> {
     let mut warnings = Vec::new();
     let pads = match GeometryModel::from_hand(model) {
@@ -195,6 +197,7 @@ pub(crate) fn write_bodies(
         model,
         LinkId(0),
         root_attrs,
+        root_free_joint,
         &pads,
         &armature,
         &mut meshes,
@@ -213,6 +216,7 @@ fn write_body(
     model: &HandModel,
     link_id: LinkId,
     attrs: Vec<(&'static str, Val<'static>)>,
+    free_joint: Option<&str>,
     pads: &[crate::ExtraPad],
     armature: &[f64],
     meshes: &mut usize,
@@ -221,6 +225,9 @@ fn write_body(
     let mut head: Vec<(&str, Val)> = vec![("name", link.name.as_str().into())];
     head.extend(attrs);
     x.open("body", head);
+    if let Some(name) = free_joint {
+        x.empty("freejoint", vec![("name", name.into())]);
+    }
     if let Some(j) = link.parent_joint {
         let joint = model.joint(j);
         let axis = |a: &nalgebra::Unit<nalgebra::Vector3<f64>>| nums(a.iter().copied());
@@ -335,6 +342,7 @@ fn write_body(
             model,
             child,
             pos_quat(&joint.origin),
+            None,
             pads,
             armature,
             meshes,
@@ -476,7 +484,7 @@ pub fn to_mjcf(model: &HandModel, options: &MjcfOptions) -> Result<Exported, Exp
     x.open("mujoco", vec![("model", model.name().into())]);
     write_header(&mut x, options, vec![]);
     x.open("worldbody", vec![]);
-    let mut warnings = write_bodies(&mut x, model, options, vec![]);
+    let mut warnings = write_bodies(&mut x, model, options, vec![], None);
     x.close();
     warnings.extend(write_sections(&mut x, model, options));
     Ok(Exported {

@@ -1,12 +1,19 @@
-//! A MuJoCo scene of a planned grasp: the hand on a mocap base, the object on a free joint, and
-//! the plan as the initial state.
+//! A MuJoCo scene of a planned grasp: the hand on a free base welded to a mocap target, the
+//! object on a free joint, and the plan as the initial state.
 //!
 //! Frames: world W has z up and gravity `-9.81 z_W` (MuJoCo's default). The hand's root body
-//! (hand frame H) is a mocap body at `base_position` with the rotation that turns the gesture's
+//! (hand frame H) is placed at `base_position` with the rotation that turns the gesture's
 //! gravity direction in H (`orchard_planning::gesture_plan`: its working orientation) onto
-//! `-z_W`; moving the mocap body moves the hand. The object body is the object frame O, placed
-//! at `W_from_H * H_from_O` of the plan, with its mass, centre of mass and inertia from
-//! `orchard_object::Object` and one geom per primitive of its shape (meshes are not exported).
+//! `-z_W`. The object body is the object frame O, placed at `W_from_H * H_from_O` of the plan,
+//! with its mass, centre of mass and inertia from `orchard_object::Object` and one geom per
+//! primitive of its shape (meshes are not exported).
+//!
+//! The base: the root body has a free joint [`HAND_BASE_JOINT`] and is held by a weld equality
+//! (`solref` [`WELD_SOLREF`], relative pose the identity) to the mocap body [`HAND_TARGET`],
+//! placed where H is. Moving the target (`data.mocap_pos`/`mocap_quat`) moves the hand, which
+//! then has a real velocity: MuJoCo's contacts with a mocap body moved by hand miss its velocity
+//! (the solver sees no motion of the hand, so friction would hold the object still in the world
+//! while the hand moves away), so a hand carrying an object must not be a mocap body itself.
 //!
 //! Contact: the object's geoms carry `priority="1"`, so MuJoCo uses their friction for every
 //! hand-object contact: the sliding coefficient of the pad/object material pair of
@@ -18,14 +25,9 @@
 //! `cone="elliptic"` (the planner's circular Coulomb cone, not MuJoCo's default pyramid) and
 //! `impratio` = [`IMPRATIO`] (stiffer friction constraints, less creep of a held object).
 //!
-//! Moving the base: MuJoCo's contacts with a moved mocap body (and its children) miss the
-//! base's velocity (the solver sees no motion of the hand, so friction holds the object still
-//! in the world); to accelerate the hand with an object in it, make the root a free body welded
-//! to a mocap target (as `python/tests/test_mujoco_hold.py` does) rather than moving the mocap
-//! base itself.
-//!
-//! Initial state: the keyframe `grasp` holds the planned joint positions (`qpos`, in MuJoCo's
-//! joint order), the object's pose, and `ctrl` = the planned actuator positions plus
+//! Initial state: the keyframe `grasp` holds the base's pose (the free joint, first in `qpos`),
+//! the planned joint positions (in MuJoCo's joint order, [`mujoco_joint_order`]), the object's
+//! pose, the target's pose (`mpos`, `mquat`), and `ctrl` = the planned actuator positions plus
 //! `squeeze` along the gesture's synergy (scaled to a largest component of 1), which is what
 //! presses the fingers into the object once the simulation starts.
 
@@ -180,6 +182,16 @@ pub fn mujoco_joint_order(model: &HandModel) -> Vec<String> {
 /// soft friction constraints creep less under a sustained tangential load.
 pub const IMPRATIO: f64 = 10.0;
 
+/// The name of the hand root body's free joint in a scene.
+pub const HAND_BASE_JOINT: &str = "hand_base";
+
+/// The name of the mocap body the hand is welded to in a scene.
+pub const HAND_TARGET: &str = "hand_target";
+
+/// `solref` of the weld between the target and the hand (time constant s, damping ratio): 5 ms,
+/// stiff enough that the hand tracks a 1.8 m/s² move of the target to well under 1 mm.
+pub const WELD_SOLREF: [f64; 2] = [0.005, 1.0];
+
 /// The object's contact time constant (`solref`) in timesteps: 2, MuJoCo's stable minimum.
 pub const CONTACT_TIMECONST_STEPS: f64 = 2.0;
 
@@ -270,9 +282,8 @@ fn scene_mjcf(
         vec![("cone", "elliptic".into()), ("impratio", IMPRATIO.into())],
     );
     x.open("worldbody", vec![]);
-    let mut root = pos_quat(world_from_hand);
-    root.push(("mocap", "true".into()));
-    let mut warnings = write_bodies(&mut x, model, options, root);
+    let root = pos_quat(world_from_hand);
+    let mut warnings = write_bodies(&mut x, model, options, root, Some(HAND_BASE_JOINT));
     let mut body: Vec<(&str, crate::xml::Val)> = vec![("name", "object".into())];
     body.extend(pos_quat(world_from_object));
     x.open("body", body);
@@ -308,13 +319,34 @@ fn scene_mjcf(
         &mut count,
     )?;
     x.close();
+    let mut target: Vec<(&str, crate::xml::Val)> = vec![("name", HAND_TARGET.into())];
+    target.extend(pos_quat(world_from_hand));
+    target.push(("mocap", "true".into()));
+    x.empty("body", target);
     x.close();
     warnings.extend(write_sections(&mut x, model, options));
-    // Keyframe: hand joints in MuJoCo order, then the object's free joint (pos, quat w x y z).
-    let mut qpos: Vec<f64> = mujoco_joint_order(model)
-        .iter()
-        .map(|n| plan.configuration.get(n).copied().unwrap_or(0.0))
-        .collect();
+    x.open("equality", vec![]);
+    x.empty(
+        "weld",
+        vec![
+            ("name", HAND_BASE_JOINT.into()),
+            ("body1", HAND_TARGET.into()),
+            ("body2", model.links()[0].name.as_str().into()),
+            ("relpose", "0 0 0 1 0 0 0".into()),
+            ("solref", nums(WELD_SOLREF).into()),
+        ],
+    );
+    x.close();
+    // Keyframe: the base's free joint (pos, quat w x y z), the hand joints in MuJoCo order, then
+    // the object's free joint.
+    let h = world_from_hand.rotation.quaternion();
+    let mut qpos: Vec<f64> = world_from_hand.translation.vector.iter().copied().collect();
+    qpos.extend([h.w, h.i, h.j, h.k]);
+    qpos.extend(
+        mujoco_joint_order(model)
+            .iter()
+            .map(|n| plan.configuration.get(n).copied().unwrap_or(0.0)),
+    );
     qpos.extend(world_from_object.translation.vector.iter().copied());
     let r = world_from_object.rotation.quaternion();
     qpos.extend([r.w, r.i, r.j, r.k]);
