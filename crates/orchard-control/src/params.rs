@@ -45,6 +45,7 @@
 //! derivative_filter_s = 0.01        # time constant of the derivative's first-order filter (0: none)
 //! integral_limit_v = 1.0            # the integral term is clamped to +-this
 //! integral_band_deg = 1.5           # integrate only while |e| <= this (inf: always)
+//! integral_deadband_deg = 0.67      # ...and |e| > this (optional, default 0: no deadband)
 //! back_emf_compensation = true      # add k_e_out * omega_ref
 //! friction_compensation = true      # add R I0 sign(tau_ff) to the torque feed-forward
 //!
@@ -138,6 +139,9 @@ pub struct PidParams {
     /// The error is integrated only while `|e| <= integral_band_rad` (integral separation:
     /// no wind-up during large moves); `f64::INFINITY` integrates always.
     pub integral_band_rad: f64,
+    /// ...and only while `|e| > integral_deadband_rad` (0: no deadband): the integral holds
+    /// while the reading is this close to the reference (see [`crate::pid`]).
+    pub integral_deadband_rad: f64,
     /// Add the back-EMF of the reference velocity, `k_e_out * omega_ref`.
     pub back_emf_compensation: bool,
     /// Add `R I0 sign(tau_ff)` to the torque feed-forward's voltage.
@@ -411,6 +415,23 @@ impl ControlParams {
                 ),
             ));
         }
+        non_negative(
+            loc,
+            &p,
+            "integral_deadband_deg",
+            a.pid.integral_deadband_rad,
+        )?;
+        if a.pid.integral_deadband_rad >= a.pid.integral_band_rad {
+            return Err(loc.invalid(
+                &p,
+                "integral_deadband_deg",
+                format!(
+                    "{} deg must be below integral_band_deg ({} deg), or the integral never acts",
+                    a.pid.integral_deadband_rad.to_degrees(),
+                    a.pid.integral_band_rad.to_degrees()
+                ),
+            ));
+        }
         if let Some(j) = a.load_inertia_kg_m2 {
             non_negative(loc, &sub("load"), "inertia_kg_m2", j)?;
         }
@@ -658,6 +679,8 @@ struct PidSpec {
     derivative_filter_s: f64,
     integral_limit_v: f64,
     integral_band_deg: f64,
+    #[serde(default)]
+    integral_deadband_deg: f64,
     back_emf_compensation: bool,
     friction_compensation: bool,
 }
@@ -671,6 +694,7 @@ impl PidSpec {
             derivative_filter_s: self.derivative_filter_s,
             integral_limit_v: self.integral_limit_v,
             integral_band_rad: self.integral_band_deg.to_radians(),
+            integral_deadband_rad: self.integral_deadband_deg.to_radians(),
             back_emf_compensation: self.back_emf_compensation,
             friction_compensation: self.friction_compensation,
         }

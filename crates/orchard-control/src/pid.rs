@@ -3,8 +3,8 @@
 //!
 //! ```text
 //! V = Kp e + I + Kd (omega_ref - d) + V_ff,      e = r - y,
-//! I_k = clamp(I_{k-1} + Ki T e_k, +-I_max)       (only while |e_k| <= e_band and V does not
-//!                                                 saturate in e's direction)
+//! I_k = clamp(I_{k-1} + Ki T e_k, +-I_max)       (only while e_dead < |e_k| <= e_band and V
+//!                                                 does not saturate in e's direction)
 //! d_k = (T_f d_{k-1} + y_k - y_{k-1}) / (T_f + T)   (filtered derivative of the reading)
 //! V_ff = R tau_ff / k_t_out + R I0 sign(tau_ff) + k_e_out omega_ref
 //! ```
@@ -19,6 +19,15 @@
 //! large move does not wind the integral up) plus the clamp `I_max` (`integral_limit_v`). The
 //! integral's job is the friction band: with Coulomb friction `F_c` the proportional action
 //! alone leaves the output stuck anywhere within `R F_c / (k_t_out Kp)` of the reference.
+//!
+//! **Deadband** `e_dead` = `integral_deadband_rad` (0: none): the integral holds while the
+//! reading is within it of the reference. Without it a held output that friction has stopped
+//! off the reference hunts: the reading (quantised, noisy) never equals the reference, the
+//! integral ramps the voltage until the output breaks away, it sticks again on the other side,
+//! and the holding current wanders through the whole friction band (+-`I0`) every few seconds
+//! with no motion to show for it. With `e_dead` near the friction band the steady-state error is
+//! the proportional one (within `e_dead` plus half an LSB) and a stopped output's current stays
+//! where the load put it.
 //!
 //! **Servo stiffness**: at standstill (no back-EMF) the proportional action gives the output
 //! torque `k_t_out Kp e / R` (driver gain 1 below saturation), so
@@ -134,7 +143,7 @@ impl JointController {
         let candidate = (self.integral + g.ki_v_per_rad_s * t * e).clamp(-lim, lim);
         let unsaturated = p + candidate + d + ff;
         let winding_up = unsaturated.abs() > self.supply_voltage && unsaturated * e > 0.0;
-        if !winding_up && e.abs() <= g.integral_band_rad {
+        if !winding_up && e.abs() <= g.integral_band_rad && e.abs() > g.integral_deadband_rad {
             self.integral = candidate;
         }
         let i = self.integral;

@@ -139,6 +139,9 @@ fn quantised_hold_errors(bits: u32, ki: f64) -> Vec<f64> {
     p.defaults.sensor.noise_std_rad = 0.0;
     p.defaults.sensor.adc_bits = Some(bits);
     p.defaults.pid.ki_v_per_rad_s = ki;
+    // The claims below are about the integral itself, without the deadband that stops it near
+    // the reference.
+    p.defaults.pid.integral_deadband_rad = 0.0;
     let mut servo = HandServo::new(&model, &p, 0).unwrap();
     let lsb = servo.sensor(0).lsb().unwrap();
     let n = model.actuator_count();
@@ -270,4 +273,87 @@ fn simulation_is_deterministic_for_a_seed() {
         run(7).matrix(Quantity::Measured),
         run(8).matrix(Quantity::Measured)
     );
+}
+
+/// Holds the mid-range position against a springy load (with the feed-forward of its preload),
+/// with the shipped sensor noise, and returns each actuator's largest relative change of the 0.1 s mean
+/// current from the first window after 1 s of settling, over 20 s.
+fn holding_current_wander(deadband_rad: f64) -> Vec<f64> {
+    let model = common::hand();
+    let mut p = common::params();
+    p.defaults.pid.integral_deadband_rad = deadband_rad;
+    let mut servo = HandServo::new(&model, &p, 3).unwrap();
+    let u = common::mid_range(&model);
+    servo.reset(&u).unwrap();
+    let n = model.actuator_count();
+    // A held object: 0.015 N m (50 mA of load current, of the order of the held grasps'
+    // currents) plus a contact spring of 2 N m/rad at the output, against the feed-forward of
+    // the 0.015 N m.
+    let tau0 = common::constant(&model, 0.015);
+    let window = 100;
+    let mut first: Option<Vec<f64>> = None;
+    let mut worst = vec![0.0f64; n];
+    let mut sums = vec![0.0; n];
+    for k in 0..21_000 {
+        let x = servo.positions();
+        let load =
+            ActuatorVector::from_vec((0..n).map(|a| tau0[a] + 2.0 * (x[a] - u[a])).collect());
+        servo.step(&u, &tau0, &load);
+        if k < 1000 {
+            continue;
+        }
+        let i = servo.currents();
+        for a in 0..n {
+            sums[a] += i[a];
+        }
+        if (k + 1) % window == 0 {
+            let means: Vec<f64> = sums.iter().map(|s| s / window as f64).collect();
+            sums.iter_mut().for_each(|s| *s = 0.0);
+            match &first {
+                None => first = Some(means),
+                Some(f) => {
+                    for a in 0..n {
+                        worst[a] = worst[a].max((means[a] - f[a]).abs() / f[a].abs());
+                    }
+                }
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn with_the_deadband_a_held_joints_current_stays_put_and_without_it_the_integral_hunts() {
+    let shipped = common::params().defaults.pid.integral_deadband_rad;
+    assert!(shipped > 0.0);
+    let quiet = holding_current_wander(shipped);
+    let hunting = holding_current_wander(0.0);
+    let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    println!(
+        "largest wander: {:.3} with the deadband, {:.3} without",
+        max(&quiet),
+        max(&hunting)
+    );
+    // The paper's static-stability band is +-20 %: with the deadband every current stays inside
+    // it (measured: 9.6 % at worst); without, the integral drives stopped outputs through the
+    // friction band (73 %).
+    assert!(max(&quiet) < 0.2, "with the deadband: {quiet:?}");
+    assert!(max(&hunting) > 0.4, "without: {hunting:?}");
+}
+
+#[test]
+fn a_deadband_at_or_above_the_integral_band_is_an_error_naming_the_field() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/control.toml"
+    ))
+    .unwrap()
+    .replace(
+        "integral_deadband_deg = 0.67",
+        "integral_deadband_deg = 2.0",
+    );
+    let e = orchard_control::ControlParams::from_toml_str(&text, "control.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("integral_deadband_deg"), "{e}");
 }

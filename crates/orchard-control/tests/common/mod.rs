@@ -22,7 +22,8 @@ pub fn ideal_sensor() -> ControlParams {
 }
 
 /// A linear plant under pure PD control: no inductance, no friction, ideal sensor, no
-/// integral, no derivative filter, no current limit, the given load inertia.
+/// integral (and no integral deadband, for tests that add an integral), no derivative filter,
+/// no current limit, the given load inertia.
 pub fn linear_pd(kp: f64, kd: f64, load_inertia: f64) -> ControlParams {
     let mut p = ideal_sensor();
     for m in p.motors.values_mut() {
@@ -33,6 +34,7 @@ pub fn linear_pd(kp: f64, kd: f64, load_inertia: f64) -> ControlParams {
     d.pid.kp_v_per_rad = kp;
     d.pid.kd_v_s_per_rad = kd;
     d.pid.ki_v_per_rad_s = 0.0;
+    d.pid.integral_deadband_rad = 0.0;
     d.pid.derivative_filter_s = 0.0;
     d.driver.current_limit_a = None;
     d.load_inertia_kg_m2 = Some(load_inertia);
