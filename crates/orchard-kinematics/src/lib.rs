@@ -12,9 +12,12 @@
 //!   [`actuator_jacobian`]: geometric Jacobians, `[linear; angular]`, H-aligned.
 //! - [`ik_analytic`]: the closed-form index-finger IK of paper eqs. (5)-(6) (corrected).
 //! - [`solve_ik`]: numerical IK over actuator variables for [`IkTask`]s.
+//! - [`fingertip_ik`](fingertip_ik::fingertip_ik): named fingertips to targets in H, the `ik`
+//!   command's report.
 
 pub mod error;
 pub mod finger_chain;
+pub mod fingertip_ik;
 pub mod forward;
 pub mod hand_jacobian;
 pub mod ik_analytic;

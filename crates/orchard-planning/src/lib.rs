@@ -11,6 +11,8 @@
 //!   contact forces with the patch sizes at their own forces, Hertz peak pressures, joint and
 //!   actuator torques, motor currents, and the held grip through each acceleration.
 //! - [`paper`]: the paper's test objects used as defaults.
+//! - [`mod@hertz`]: one Hertz contact of a fingertip pad and a fruit with those defaults, the
+//!   `hertz` command's report.
 //!
 //! - [`mod@gesture`]: the 13 orchard gestures (`data/gestures.toml`, a reconstruction of the
 //!   paper's Figure 1), the Table 2 groups and the Table 3 forces, resolved against a hand model
@@ -52,6 +54,7 @@ pub mod fingertip_grasp;
 pub mod gesture;
 pub mod gesture_plan;
 pub mod hand_object;
+pub mod hertz;
 pub mod joint_stiffness;
 pub mod paper;
 pub mod plan;

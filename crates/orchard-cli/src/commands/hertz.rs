@@ -1,10 +1,15 @@
 //! `orchard-hand hertz`: one Hertz contact between a fingertip pad and a fruit
-//! (`orchard_contact::hertz`, paper section 4.3 with eq. (15) corrected, docs/paper-notes.md erratum 5).
+//! (`orchard_planning::hertz::hertz_contact` over `orchard_contact::hertz`, paper section 4.3
+//! with eq. (15) corrected, docs/paper-notes.md erratum 5). This module parses the flags and
+//! renders; the defaults and the computation are the library's.
 //!
 //! Text output is in the paper's units (mm, MPa); `--json` is SI with unit-suffixed names.
 
-use orchard_contact::{BruiseCheck, ElasticConstants, HertzPair, HertzPatch, MaterialLibrary};
-use serde::Serialize;
+use orchard_contact::ElasticConstants;
+use orchard_planning::hertz::{
+    hertz_contact, BodyElastic, BodyReport, HertzBodySpec, HertzReport, HertzSpec,
+};
+use orchard_planning::PlanningError;
 
 use crate::error::{bad_input, BadInputExt};
 use crate::output::{print_json, print_text, OutputMode, Table};
@@ -50,60 +55,29 @@ pub struct HertzArgs {
     pub allowable_mpa: Option<f64>,
 }
 
-/// One body as used: where its constants came from.
-#[derive(Debug, Serialize)]
-pub struct BodyReport {
-    /// Material name, or `null` when given by `--eN-mpa`/`--nuN`.
-    pub material: Option<String>,
-    pub radius_m: f64,
-    pub youngs_modulus_pa: f64,
-    pub poisson_ratio: f64,
-}
-
-/// The `--json` report (SI).
-#[derive(Debug, Serialize)]
-pub struct HertzReport {
-    pub body1: BodyReport,
-    pub body2: BodyReport,
-    pub patch: HertzPatch,
-    pub mu: f64,
-    /// Where mu came from: `option`, `material_pair` or `default`.
-    pub mu_source: &'static str,
-    /// Full-slip torsional friction limit `mu e_n F` (`(3 pi / 16) mu a F` for a circle), N m.
-    pub torsional_friction_limit_nm: f64,
-    /// Peak pressure against body 2's allowable pressure; `null` when none is known.
-    pub bruise_check: Option<BruiseCheck>,
-}
-
-/// A material by exact name, or by a prefix that matches exactly one name (`resin`).
-fn find_material<'a>(
-    lib: &'a MaterialLibrary,
-    name: &str,
-    flag: &str,
-) -> anyhow::Result<&'a orchard_contact::Material> {
-    lib.resolve(name).bad_input_in(flag)
-}
-
+/// One body of the spec from its flags: given constants (`--eN-mpa`/`--nuN`, MPa converted to
+/// Pa), a material, or the library's default; the radius from mm.
 fn body(
-    lib: &MaterialLibrary,
     material: &Option<String>,
-    default: &str,
     e_mpa: Option<f64>,
     nu: Option<f64>,
+    r_mm: Option<f64>,
     n: u8,
-) -> anyhow::Result<(Option<orchard_contact::Material>, ElasticConstants)> {
-    match (e_mpa, nu) {
-        (Some(e), Some(nu)) => {
-            let c =
-                ElasticConstants::from_mpa(e, nu).bad_input_in(format!("--e{n}-mpa/--nu{n}"))?;
-            Ok((None, c))
-        }
-        _ => {
-            let name = material.as_deref().unwrap_or(default);
-            let m = find_material(lib, name, &format!("--material{n}"))?;
-            Ok((Some(m.clone()), m.elastic))
-        }
-    }
+) -> anyhow::Result<HertzBodySpec> {
+    let elastic = match (e_mpa, nu) {
+        (Some(e), Some(nu)) => BodyElastic::Constants(
+            ElasticConstants::from_mpa(e, nu).bad_input_in(format!("--e{n}-mpa/--nu{n}"))?,
+        ),
+        _ => match material {
+            Some(name) => BodyElastic::Material(name.clone()),
+            None => BodyElastic::LibraryDefault,
+        },
+    };
+    let radius_m = match r_mm {
+        Some(mm) => Some(radius_m(mm, &format!("--r{n}-mm"))?),
+        None => None,
+    };
+    Ok(HertzBodySpec { radius_m, elastic })
 }
 
 fn radius_m(mm: f64, flag: &str) -> anyhow::Result<f64> {
@@ -115,77 +89,41 @@ fn radius_m(mm: f64, flag: &str) -> anyhow::Result<f64> {
     Ok(mm / MM_PER_M)
 }
 
-/// Computes the report (all library calls; bad values are bad input).
+/// The flag of a field of [`HertzSpec`] named in a library error.
+fn flag_of(field: &str) -> &str {
+    match field {
+        "force_n" => "--force-n",
+        "body1.material" => "--material1",
+        "body2.material" => "--material2",
+        "body1.elastic" => "--e1-mpa/--nu1",
+        "body2.elastic" => "--e2-mpa/--nu2",
+        "body1.radius_m" => "--r1-mm",
+        "body2.radius_m" => "--r2-mm",
+        "allowable_pressure_pa" => "--allowable-mpa",
+        "mu" => "--mu",
+        other => other,
+    }
+}
+
+/// The spec of the flags.
+pub fn spec(args: &HertzArgs) -> anyhow::Result<HertzSpec> {
+    Ok(HertzSpec {
+        force_n: args.force_n,
+        body1: body(&args.material1, args.e1_mpa, args.nu1, args.r1_mm, 1)?,
+        body2: body(&args.material2, args.e2_mpa, args.nu2, args.r2_mm, 2)?,
+        mu: args.mu,
+        allowable_pressure_pa: args.allowable_mpa.map(|p| p / MPA_PER_PA),
+    })
+}
+
+/// The report of the flags (`orchard_planning::hertz::hertz_contact`); every library error is
+/// bad input, named by its flag.
 pub fn hertz_report(args: &HertzArgs) -> anyhow::Result<HertzReport> {
-    let lib = MaterialLibrary::builtin();
-    let defaults = lib.defaults()?;
-    let (m1, e1) = body(
-        &lib,
-        &args.material1,
-        &defaults.pad_material,
-        args.e1_mpa,
-        args.nu1,
-        1,
-    )?;
-    let (m2, e2) = body(
-        &lib,
-        &args.material2,
-        &defaults.object_material,
-        args.e2_mpa,
-        args.nu2,
-        2,
-    )?;
-    let r1 = match args.r1_mm {
-        Some(mm) => radius_m(mm, "--r1-mm")?,
-        None => orchard_model::builtin::orchard_hand()
-            .finger_by_name("index")
-            .and_then(|f| f.pad_radius)
-            .ok_or_else(|| anyhow::anyhow!("the built-in hand has no index pad radius"))?,
-    };
-    let r2 = match args.r2_mm {
-        Some(mm) => radius_m(mm, "--r2-mm")?,
-        None => orchard_planning::hertz_default_fruit()?.diameter / 2.0,
-    };
-    let pair = HertzPair::spheres(r1, e1, r2, e2).bad_input()?;
-    let patch = pair.at_force(args.force_n).bad_input_in("--force-n")?;
-    let (mu, mu_source) = match (args.mu, &m1, &m2) {
-        (Some(mu), _, _) => {
-            if !(mu.is_finite() && mu >= 0.0) {
-                return Err(bad_input(format!(
-                    "--mu: must be finite and >= 0, got {mu}"
-                )));
-            }
-            (mu, "option")
+    hertz_contact(&spec(args)?).map_err(|e| match e {
+        PlanningError::Invalid { field, message } => {
+            bad_input(format!("{}: {message}", flag_of(&field)))
         }
-        (None, Some(a), Some(b)) => match lib.friction(&a.name, &b.name) {
-            Ok(mu) => (mu, "material_pair"),
-            Err(_) => (lib.default_friction()?, "default"),
-        },
-        _ => (lib.default_friction()?, "default"),
-    };
-    let allowable_pa = match args.allowable_mpa {
-        Some(p) => Some(p / MPA_PER_PA),
-        None => m2.as_ref().and_then(|m| m.allowable_pressure),
-    };
-    let bruise_check = match allowable_pa {
-        Some(p) => Some(patch.bruise_check(p).bad_input_in("--allowable-mpa")?),
-        None => None,
-    };
-    let report_body =
-        |m: &Option<orchard_contact::Material>, r: f64, e: &ElasticConstants| BodyReport {
-            material: m.as_ref().map(|m| m.name.clone()),
-            radius_m: r,
-            youngs_modulus_pa: e.youngs_modulus,
-            poisson_ratio: e.poisson_ratio,
-        };
-    Ok(HertzReport {
-        body1: report_body(&m1, r1, &e1),
-        body2: report_body(&m2, r2, &e2),
-        torsional_friction_limit_nm: patch.torsional_friction_limit(mu),
-        patch,
-        mu,
-        mu_source,
-        bruise_check,
+        other => bad_input(other),
     })
 }
 
