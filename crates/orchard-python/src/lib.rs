@@ -6,21 +6,26 @@
 //! so the field names and values are exactly those of the CLI's `--json`. Bad input raises
 //! `InputError` (a `ValueError`) with the library's located message.
 //!
-//! Frames and units: SI; link poses in the hand frame H; Jacobian rows `[v; w]` in H.
+//! Frames and units: SI; link poses, IK targets and reached points in the hand frame H;
+//! Jacobian rows `[v; w]` in H.
 
 use std::path::PathBuf;
 
 use nalgebra::{Matrix6xX, Point3};
+use orchard_contact::ElasticConstants;
+use orchard_experiments::{run_experiments, ExperimentOptions, NoProgress};
 use orchard_grasp::analysis::{analyze_grasp, AnalysisOptions};
 use orchard_grasp::GraspProblem;
+use orchard_kinematics::fingertip_ik::{fingertip_ik, FingertipIkOptions, FingertipTarget};
 use orchard_kinematics::{
     compute_joint_jacobians, forward_kinematics, point_jacobian, KinematicsData,
 };
-use orchard_model::{HandModel, JointVector};
+use orchard_model::{ActuatorVector, HandModel, JointVector};
 use orchard_object::Object;
 use orchard_planning::batch::{self, BatchSpec, Shard};
 use orchard_planning::gesture::GestureLibrary;
 use orchard_planning::gesture_plan::plan_gesture;
+use orchard_planning::hertz::{hertz_contact, BodyElastic, HertzBodySpec, HertzSpec};
 use orchard_planning::plan::PlanOptions;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
@@ -153,6 +158,48 @@ impl Model {
             .collect())
     }
 
+    /// `orchard_kinematics::fingertip_ik::fingertip_ik`: the tip of each `fingers[i]` (a finger
+    /// or role name) to `targets[i]` (m, in H), from the actuator positions `seed` (default all
+    /// zero); `tolerance_m` (m) and `starts` default to the library's. The report as JSON text
+    /// (the CLI's `ik --json`); not converging is its `status`, not an error.
+    #[pyo3(signature = (fingers, targets, seed=None, tolerance_m=None, starts=None))]
+    fn ik_json(
+        &self,
+        py: Python<'_>,
+        fingers: Vec<String>,
+        targets: Vec<(f64, f64, f64)>,
+        seed: Option<Vec<f64>>,
+        tolerance_m: Option<f64>,
+        starts: Option<usize>,
+    ) -> PyResult<String> {
+        if fingers.len() != targets.len() {
+            return Err(input_error(format!(
+                "targets: {} fingers for {} targets",
+                fingers.len(),
+                targets.len()
+            )));
+        }
+        let targets: Vec<FingertipTarget> = fingers
+            .into_iter()
+            .zip(targets)
+            .map(|(finger, (x, y, z))| FingertipTarget {
+                finger,
+                target_h: Point3::new(x, y, z),
+            })
+            .collect();
+        let defaults = FingertipIkOptions::default();
+        let options = FingertipIkOptions {
+            seed: seed.map(ActuatorVector::from_vec),
+            tolerance_m: tolerance_m.unwrap_or(defaults.tolerance_m),
+            starts: starts.unwrap_or(defaults.starts),
+        };
+        let model = &self.model;
+        let report = py
+            .allow_threads(|| fingertip_ik(model, &targets, &options))
+            .map_err(input_error)?;
+        json(&report)
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Model(name={:?}, nq={}, links={})",
@@ -270,6 +317,97 @@ fn workspace_volumes_json(
         })
         .map_err(input_error)?;
     json(&volumes)
+}
+
+/// One body of `hertz_json`: a material name, or Young's modulus (Pa) and Poisson's ratio, or
+/// neither (the library's default); `n` names the body in the messages.
+fn hertz_body(
+    n: u8,
+    radius_m: Option<f64>,
+    material: Option<String>,
+    e_pa: Option<f64>,
+    nu: Option<f64>,
+) -> PyResult<HertzBodySpec> {
+    let elastic = match (material, e_pa, nu) {
+        (None, None, None) => BodyElastic::LibraryDefault,
+        (Some(m), None, None) => BodyElastic::Material(m),
+        (None, Some(e), Some(nu)) => BodyElastic::Constants(ElasticConstants {
+            youngs_modulus: e,
+            poisson_ratio: nu,
+        }),
+        (Some(_), _, _) => {
+            return Err(input_error(format!(
+                "material{n}: give either material{n} or e{n}_pa and nu{n}, not both"
+            )))
+        }
+        (None, _, _) => return Err(input_error(format!("e{n}_pa/nu{n}: give both or neither"))),
+    };
+    Ok(HertzBodySpec { radius_m, elastic })
+}
+
+/// `orchard_planning::hertz::hertz_contact`: one Hertz contact of a fingertip pad (body 1) and
+/// a fruit (body 2) under `force_n` (N); radii m (`inf` for a flat), moduli and pressures Pa;
+/// the report as JSON text (the CLI's `hertz --json`).
+#[pyfunction]
+#[pyo3(signature = (force_n, r1_m=None, r2_m=None, material1=None, material2=None, e1_pa=None, nu1=None, e2_pa=None, nu2=None, mu=None, allowable_pressure_pa=None))]
+#[allow(clippy::too_many_arguments)]
+fn hertz_json(
+    py: Python<'_>,
+    force_n: f64,
+    r1_m: Option<f64>,
+    r2_m: Option<f64>,
+    material1: Option<String>,
+    material2: Option<String>,
+    e1_pa: Option<f64>,
+    nu1: Option<f64>,
+    e2_pa: Option<f64>,
+    nu2: Option<f64>,
+    mu: Option<f64>,
+    allowable_pressure_pa: Option<f64>,
+) -> PyResult<String> {
+    let spec = HertzSpec {
+        force_n,
+        body1: hertz_body(1, r1_m, material1, e1_pa, nu1)?,
+        body2: hertz_body(2, r2_m, material2, e2_pa, nu2)?,
+        mu,
+        allowable_pressure_pa,
+    };
+    let report = py
+        .allow_threads(|| hertz_contact(&spec))
+        .map_err(input_error)?;
+    json(&report)
+}
+
+/// `orchard_experiments::run_experiments` on the built-in hand: the default settings, or
+/// `ExperimentOptions::quick()` with `quick`; `trials` and `seed` replace the settings' own;
+/// with `out_dir` the files are written there too. The report as JSON text (the CLI's
+/// `experiments --json`).
+#[pyfunction]
+#[pyo3(signature = (quick=false, trials=None, seed=None, out_dir=None))]
+fn experiments_json(
+    py: Python<'_>,
+    quick: bool,
+    trials: Option<usize>,
+    seed: Option<u64>,
+    out_dir: Option<PathBuf>,
+) -> PyResult<String> {
+    let mut options = if quick {
+        ExperimentOptions::quick()
+    } else {
+        ExperimentOptions::default()
+    };
+    if let Some(n) = trials {
+        options.trials = n;
+    }
+    if let Some(s) = seed {
+        options.seed = s;
+    }
+    options.out_dir = out_dir;
+    let model = orchard_model::builtin::orchard_hand();
+    let report = py
+        .allow_threads(|| run_experiments(&model, &options, &NoProgress))
+        .map_err(input_error)?;
+    json(&report)
 }
 
 /// Summaries of the objects of a file (default: the built-in `data/objects.toml`), JSON text.
@@ -402,6 +540,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(objects_json, m)?)?;
     m.add_function(wrap_pyfunction!(kapandji_json, m)?)?;
     m.add_function(wrap_pyfunction!(workspace_volumes_json, m)?)?;
+    m.add_function(wrap_pyfunction!(hertz_json, m)?)?;
+    m.add_function(wrap_pyfunction!(experiments_json, m)?)?;
     m.add_function(wrap_pyfunction!(gestures_json, m)?)?;
     m.add_function(wrap_pyfunction!(plan_gesture_json, m)?)?;
     m.add_function(wrap_pyfunction!(batch_rows_json, m)?)?;

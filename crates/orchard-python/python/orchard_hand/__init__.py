@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -26,6 +26,8 @@ __all__ = [
     "analyze_grasp",
     "kapandji",
     "workspace_volumes",
+    "hertz",
+    "experiments",
     "objects",
     "gestures",
     "plan_gesture",
@@ -95,6 +97,57 @@ class Model:
         flat = self._native.jacobian(q.tolist(), link, p)
         return np.asarray(flat, dtype=float).reshape(6, self.nq)
 
+    def ik(
+        self,
+        targets: Union[Mapping[str, Sequence[float]], Sequence[Tuple[str, Sequence[float]]]],
+        seed: Union[None, Sequence[float], Mapping[str, float]] = None,
+        tolerance_m: Optional[float] = None,
+        starts: Optional[int] = None,
+    ) -> Dict[str, Any]:
+        """Fingertip inverse kinematics (``orchard_kinematics::fingertip_ik``): the tip of each
+        finger (a finger name, or a role such as ``"thumb"``) to its target, a 3-vector in the
+        hand frame H, m. ``targets``: a dict finger -> target or a list of (finger, target)
+        pairs. Only the actuators of the targeted fingers move (bounded Levenberg-Marquardt over
+        the actuators, so coupled joints stay coupled, with deterministic quasi-random restarts).
+
+        ``seed``: starting actuator positions, an array in :attr:`actuator_names` order or a dict
+        actuator name -> value (others 0); default all zero. ``tolerance_m``: converged when the
+        stacked residual norm is at most this (m; default the library's, 1e-7 m). ``starts``:
+        quasi-random starts after the seed (default the library's, 8; at most 1000).
+
+        Returns the dict of ``orchard-hand ik --json``: ``status`` is ``"converged"`` or
+        ``{"unreachable": {"residual": r}}`` (r in m) -- not converging is a normal result
+        reported as this status, not an exception; ``residual`` (m), ``tasks`` (per target:
+        ``finger``, ``target`` and ``reached`` as numpy arrays in H, m, ``residual`` m),
+        ``joint_positions`` (joint name -> rad or m) and ``actuator_positions`` (actuator name ->
+        position), ``iterations``, ``starts_used``; plus ``q``, the joint positions as a numpy
+        array in :attr:`joint_names` order (the input of :meth:`fk`), and ``u``, the actuator
+        positions as an array in :attr:`actuator_names` order."""
+        pairs = list(targets.items()) if isinstance(targets, Mapping) else list(targets)
+        fingers = [str(f) for f, _ in pairs]
+        points = []
+        for i, (_, t) in enumerate(pairs):
+            t = np.asarray(t, dtype=float).ravel()
+            if t.shape != (3,):
+                raise InputError(f"targets[{i}]: expected 3 coordinates (m, in H), got {t.size}")
+            points.append(tuple(float(x) for x in t))
+        if isinstance(seed, Mapping):
+            names = self.actuator_names
+            u0 = np.zeros(len(names))
+            for name, x in seed.items():
+                if name not in names:
+                    raise InputError(f"seed: unknown actuator '{name}' (model '{self.name}')")
+                u0[names.index(name)] = float(x)
+            seed = u0
+        seed_list = None if seed is None else np.asarray(seed, dtype=float).ravel().tolist()
+        r = json.loads(self._native.ik_json(fingers, points, seed_list, tolerance_m, starts))
+        for task in r["tasks"]:
+            task["target"] = np.asarray(task["target"], dtype=float)
+            task["reached"] = np.asarray(task["reached"], dtype=float)
+        r["q"] = np.array([r["joint_positions"][n] for n in self.joint_names], dtype=float)
+        r["u"] = np.array([r["actuator_positions"][n] for n in self.actuator_names], dtype=float)
+        return r
+
     def __repr__(self) -> str:
         return repr(self._native)
 
@@ -136,6 +189,75 @@ def workspace_volumes(
     ``orchard-hand workspace --samples N --resolution-mm R --json``."""
     native = None if model is None else model._native
     return json.loads(_native.workspace_volumes_json(native, samples_per_finger, resolution_m))
+
+
+def hertz(
+    force_n: float,
+    r1_m: Optional[float] = None,
+    r2_m: Optional[float] = None,
+    material1: Optional[str] = None,
+    material2: Optional[str] = None,
+    e1_pa: Optional[float] = None,
+    nu1: Optional[float] = None,
+    e2_pa: Optional[float] = None,
+    nu2: Optional[float] = None,
+    mu: Optional[float] = None,
+    allowable_pressure_pa: Optional[float] = None,
+) -> Dict[str, Any]:
+    """One Hertz contact (``orchard_planning::hertz::hertz_contact``, paper section 4.3 with
+    eq. (15) corrected) between a fingertip pad (body 1) and a fruit (body 2) under the normal
+    force ``force_n`` (N). Radii ``r1_m``, ``r2_m`` in m (``math.inf`` for a flat; default the
+    built-in hand's index pad and half the navel orange of paper Table 3). Each body is a
+    library material (``material1``: a name or unique prefix; default the library's pad /
+    object material) or given constants (``e1_pa``: Young's modulus, Pa, with ``nu1``:
+    Poisson's ratio). ``mu``: friction coefficient of the torsional limit (default the material
+    pair's, else the library's default pair's); ``allowable_pressure_pa``: body 2's allowable
+    peak pressure for the bruise check, Pa (default its material's).
+
+    Returns the dict of ``orchard-hand hertz --json`` (SI): ``body1``, ``body2`` (material,
+    radius_m, youngs_modulus_pa, poisson_ratio), ``patch`` (force_n, indentation_m,
+    contact_radius_m, peak_pressure_pa, stiffnesses, ...), ``mu``, ``mu_source``,
+    ``torsional_friction_limit_nm`` (N m) and ``bruise_check`` (``None`` when no allowable
+    pressure is known)."""
+    return json.loads(
+        _native.hertz_json(
+            force_n,
+            r1_m=r1_m,
+            r2_m=r2_m,
+            material1=material1,
+            material2=material2,
+            e1_pa=e1_pa,
+            nu1=nu1,
+            e2_pa=e2_pa,
+            nu2=nu2,
+            mu=mu,
+            allowable_pressure_pa=allowable_pressure_pa,
+        )
+    )
+
+
+def experiments(
+    quick: bool = False,
+    trials: Optional[int] = None,
+    seed: Optional[int] = None,
+    out_dir: Optional[PathLike] = None,
+) -> Dict[str, Any]:
+    """Every experiment of the paper in simulation on the built-in hand
+    (``orchard_experiments::run::run_experiments``): the Kapandji test, the fingertip
+    workspaces, Table 2 (stability trials), Table 3 (the navel orange's contact forces), the
+    graspable range and the joint-control responses. ``quick``: the reduced settings
+    (``ExperimentOptions::quick``, a few seconds; the full run takes about 30 s of CPU);
+    ``trials``: trials per Table 2 group (default 3, as in the paper); ``seed``: seed of the
+    placement search and the sensor noise (default 0); ``out_dir``: also write report.md,
+    report.html, results.json and the figures there (default: compute only).
+
+    Returns the dict of ``orchard-hand experiments --json`` (SI): ``hand``, ``seed``,
+    ``trials``, ``kapandji``, ``workspace``, ``table2``, ``table3``, ``range``, ``control``,
+    ``files`` (written, relative to ``out_dir``), ``timings_s`` and ``elapsed_s`` (s). The
+    same seed gives the same report, the timings aside."""
+    return json.loads(
+        _native.experiments_json(quick=quick, trials=trials, seed=seed, out_dir=_path(out_dir))
+    )
 
 
 def objects(path: Optional[PathLike] = None) -> List[Dict[str, Any]]:

@@ -3,7 +3,7 @@ hand frame H of the model (origin at the middle finger's base joint, x along the
 facing -y_H). Result dicts carry the field names of the CLI's ``--json`` output."""
 
 import os
-from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -40,6 +40,17 @@ class Model:
     ) -> np.ndarray:
         """(6, nq): rows 0-2 the velocity (m/s) of the point point_link (m, link frame) of
         link, rows 3-5 the link's angular velocity (rad/s), both in H, per unit joint speed."""
+    def ik(
+        self,
+        targets: Union[Mapping[str, Sequence[float]], Sequence[Tuple[str, Sequence[float]]]],
+        seed: Union[None, Sequence[float], Mapping[str, float]] = None,
+        tolerance_m: Optional[float] = None,
+        starts: Optional[int] = None,
+    ) -> Dict[str, Any]:
+        """Fingertip IK: finger (name or role) -> target in H (m); seed in actuator space.
+        ``orchard-hand ik --json`` plus ``q`` (joint positions, joint_names order) and ``u``
+        (actuator positions); ``tasks[i]["target"/"reached"]`` numpy (3,) in H, m. Not
+        converging is ``status == {"unreachable": {"residual": m}}``, not an exception."""
 
 def builtin_hand() -> Model:
     """The built-in 14-DOF orchard hand."""
@@ -58,6 +69,31 @@ def workspace_volumes(
     model: Optional[Model] = None, samples_per_finger: int = 100_000, resolution_m: float = 0.002
 ) -> Dict[str, Any]:
     """Fingertip workspace volumes (the ``volumes`` of ``orchard-hand workspace --json``)."""
+
+def hertz(
+    force_n: float,
+    r1_m: Optional[float] = None,
+    r2_m: Optional[float] = None,
+    material1: Optional[str] = None,
+    material2: Optional[str] = None,
+    e1_pa: Optional[float] = None,
+    nu1: Optional[float] = None,
+    e2_pa: Optional[float] = None,
+    nu2: Optional[float] = None,
+    mu: Optional[float] = None,
+    allowable_pressure_pa: Optional[float] = None,
+) -> Dict[str, Any]:
+    """One Hertz contact, pad (body 1) on fruit (body 2), force N, radii m, moduli and
+    pressures Pa (``orchard-hand hertz --json``)."""
+
+def experiments(
+    quick: bool = False,
+    trials: Optional[int] = None,
+    seed: Optional[int] = None,
+    out_dir: Optional[PathLike] = None,
+) -> Dict[str, Any]:
+    """The paper's experiments on the built-in hand (``orchard-hand experiments --json``;
+    keys kapandji, workspace, table2, table3, range, control, ...)."""
 
 def objects(path: Optional[PathLike] = None) -> List[Dict[str, Any]]:
     """Object summaries (``orchard-hand objects --json``)."""
