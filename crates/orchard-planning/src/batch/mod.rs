@@ -685,29 +685,15 @@ mod tests {
 
     #[test]
     fn every_column_is_a_row_field_of_its_kind_and_optionality_in_field_order() {
-        let row = BatchRow {
+        let cell = BatchCell {
             cell: 1,
-            object: "o".into(),
-            gesture: "g".into(),
+            object: 0,
+            gesture: 0,
             pose: 2,
-            offset_x_m: 0.0,
-            offset_y_m: 0.0,
-            offset_z_m: 0.0,
-            rotation_x_rad: 0.0,
-            rotation_y_rad: 0.0,
-            rotation_z_rad: 0.0,
-            status: "s".into(),
-            reason: None,
-            contacts: 3,
-            force_closure: None,
-            closure_margin: None,
-            epsilon_l1: None,
-            dynamic_margin: None,
-            total_normal_force: None,
-            max_normal_force: None,
-            peak_pressure: None,
-            elapsed_s: 0.0,
+            offset_h: Vector6::zeros(),
         };
+        // The row of a cell not yet evaluated: every optional field is None.
+        let row = row_of(&cell, "o", "g", 0.0);
         let json = serde_json::to_value(&row).unwrap();
         assert_eq!(json.as_object().unwrap().len(), COLUMNS.len());
         // serde writes a struct's fields in declaration order.
