@@ -12,7 +12,7 @@
 //! the hand, in which the object is held still).
 //!
 //! By default the patch limits of the contacts follow each contact's own normal force
-//! ([`orchard_grasp::ContactLimits::FOLLOW_FORCE`]): [`crate::fingertip_grasp`] evaluates the
+//! ([`orchard_grasp::ContactLimits::FOLLOW_FORCE`]): [`crate::fingertip_grasp()`] evaluates the
 //! Hertz patches at a nominal force, the analysis iterates them to the forces it finds.
 
 use nalgebra::Vector3;

@@ -599,6 +599,16 @@ pub fn plan_grasp(
         options.rotation_range_rad
     };
     let range = Vector6::new(r, r, r, a, a, a);
+    if options.search.samples == 0 && options.search.refine_rounds == 0 {
+        // Nothing to search: the nominal placement is the plan. Analysed once, in full, rather
+        // than once light to rank it among no others and again in full (the same plan).
+        let best = evaluate(
+            &ctx,
+            &offset_pose(&target.nominal_hand_from_object, &Vector6::zeros()),
+            true,
+        );
+        return Ok(report(&ctx, best, 1, start));
+    }
     let result = search(
         &range,
         &options.search,

@@ -105,7 +105,8 @@ fn merged_shards_equal_the_single_batch_row_for_row_and_pose_zero_is_the_planner
     merged.sort_by_key(|r| r.cell);
     assert_eq!(untimed(&merged), untimed(&whole));
 
-    // Independent path: the planner itself at the nominal placement with the search off.
+    // Independent path: the planner itself at the nominal placement with the search off (and
+    // its full analysis, of which a row reports a part).
     let geometry = GeometryModel::from_hand(&model).unwrap();
     let mut options = PlanOptions::default();
     options.search.samples = 0;
@@ -121,7 +122,12 @@ fn merged_shards_equal_the_single_batch_row_for_row_and_pose_zero_is_the_planner
         let plan = plan_grasp(&model, &geometry, &target, &s.objects[0], &options).unwrap();
         assert_eq!(row.status, plan.status.name());
         assert_eq!(row.force_closure, plan.force_closure);
-        assert_eq!(row.epsilon_l1, plan.epsilon_l1);
+        // The batch computes epsilon_L1 alone (no hull for the volume or the L-infinity
+        // epsilon), the planner's report with the full hull: the same facet, to round-off.
+        match (row.epsilon_l1, plan.epsilon_l1) {
+            (Some(a), Some(b)) => assert!((a - b).abs() <= 1e-12 * b.abs().max(1e-3), "{a} {b}"),
+            (a, b) => assert_eq!(a, b),
+        }
         assert_eq!(row.dynamic_margin, plan.dynamic_margin);
         assert_eq!(row.contacts, plan.contacts.len());
         assert_eq!(row.reason.is_some(), !plan.status.is_stable());

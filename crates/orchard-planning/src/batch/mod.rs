@@ -1,5 +1,7 @@
 //! Batch evaluation: a grid of objects x gestures x sampled placements, each cell one call of
-//! [`crate::plan::plan_grasp`] at one fixed placement (no search), in parallel with rayon.
+//! [`crate::plan::plan_grasp`] at one fixed placement (no search, so one evaluation), in
+//! parallel with rayon. The analysis is cut to what a row reports (closure, forces, the held
+//! grip, epsilon_L1 without the L1 hull, one epsilon search per cell: [`BatchContext::new`]).
 //!
 //! # The grid ([`BatchSpec`])
 //! Cells are numbered in the order object (outer), gesture, pose (inner). Pose 0 is the
@@ -32,6 +34,7 @@ use std::time::Instant;
 
 use nalgebra::Vector6;
 use orchard_geometry::GeometryModel;
+use orchard_grasp::analysis::AnalysisParts;
 use orchard_model::HandModel;
 use orchard_object::{Object, Shape};
 use rayon::prelude::*;
@@ -377,7 +380,7 @@ impl<'a> BatchContext<'a> {
                     .map_err(|e| PlanningError::invalid("gestures", e.to_string()))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let options = PlanOptions {
+        let mut options = PlanOptions {
             search: SearchOptions {
                 samples: 0,
                 refine_rounds: 0,
@@ -385,6 +388,18 @@ impl<'a> BatchContext<'a> {
             },
             ..spec.options.clone()
         };
+        // Only the analyses a row reports: closure and forces (always), and of the quality
+        // epsilon_L1 alone; not the minimum friction, the linearised cross-check, the per-case
+        // re-optimised upper bounds, epsilon_L-infinity or the L1 volume.
+        options.analysis.parts = AnalysisParts {
+            quality: true,
+            ..AnalysisParts::FORCES_ONLY
+        };
+        options.analysis.quality.compute_linf = false;
+        options.analysis.quality.compute_volume = false;
+        // One search per cell (the cells already fill the threads), so that epsilon_L1 does not
+        // depend on the thread count.
+        options.analysis.quality.epsilon_split = Some(0);
         options.analysis.validate().map_err(PlanningError::Grasp)?;
         Ok(BatchContext {
             model,

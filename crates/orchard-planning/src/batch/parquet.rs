@@ -1,9 +1,9 @@
 //! Parquet output of a batch (the `parquet` crate of Apache Arrow, without Arrow).
 //!
 //! # Schema
-//! One flat column per [`COLUMNS`] entry, in that order: counts as `INT64`, reals as `DOUBLE`,
-//! text as `BYTE_ARRAY` annotated `STRING` (UTF-8), flags as `BOOLEAN`; a column that can be
-//! absent is `OPTIONAL` (null), the others `REQUIRED`. Snappy-compressed, row groups of
+//! One flat column per field of [`super::BatchRow`], in its order: counts as `INT64`, reals as
+//! `DOUBLE`, text as `BYTE_ARRAY` annotated `STRING` (UTF-8), flags as `BOOLEAN`; a column that
+//! can be absent is `OPTIONAL` (null), the others `REQUIRED`. Snappy-compressed, row groups of
 //! [`ROW_GROUP_ROWS`] rows. pandas, polars, pyarrow and DuckDB read it as it is.
 //!
 //! # Resuming
