@@ -170,8 +170,16 @@ impl Model {
         targets: Vec<(f64, f64, f64)>,
         seed: Option<Vec<f64>>,
         tolerance_m: Option<f64>,
-        starts: Option<usize>,
+        starts: Option<i64>,
     ) -> PyResult<String> {
+        // Taken as a signed integer so that a negative count is bad input like any other, not
+        // a conversion error.
+        let starts = starts
+            .map(|n| {
+                usize::try_from(n)
+                    .map_err(|_| input_error(format!("starts: must be >= 0, got {n}")))
+            })
+            .transpose()?;
         if fingers.len() != targets.len() {
             return Err(input_error(format!(
                 "targets: {} fingers for {} targets",

@@ -288,6 +288,8 @@ def test_ik_bad_input_raises_input_error_naming_the_field():
         m.ik({"index": [0.1, 0.0, 0.0]}, tolerance_m=-1.0)
     with pytest.raises(oh.InputError, match="^starts"):
         m.ik({"index": [0.1, 0.0, 0.0]}, starts=5000)
+    with pytest.raises(oh.InputError, match="^starts: must be >= 0, got -1"):
+        m.ik({"index": [0.1, 0.0, 0.0]}, starts=-1)
     with pytest.raises(oh.InputError, match=r"^targets\[1\]\.target"):
         m.ik([("index", [0.1, 0.0, 0.0]), ("thumb", [1e300, 0.0, 0.0])])
     with pytest.raises(oh.InputError, match="^seed"):
