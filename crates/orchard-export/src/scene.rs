@@ -350,7 +350,6 @@ fn scene_mjcf(
     qpos.extend(world_from_object.translation.vector.iter().copied());
     let r = world_from_object.rotation.quaternion();
     qpos.extend([r.w, r.i, r.j, r.k]);
-    let m = world_from_hand.rotation.quaternion();
     x.open("keyframe", vec![]);
     x.empty(
         "key",
@@ -362,7 +361,7 @@ fn scene_mjcf(
                 "mpos",
                 nums(world_from_hand.translation.vector.iter().copied()).into(),
             ),
-            ("mquat", nums([m.w, m.i, m.j, m.k]).into()),
+            ("mquat", nums([h.w, h.i, h.j, h.k]).into()),
         ],
     );
     x.close();

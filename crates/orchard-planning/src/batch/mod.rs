@@ -574,12 +574,23 @@ impl BatchFormat {
 /// JSON lines a last line without its newline (a cut-off write) is removed from the file; for
 /// Parquet the rows of the file and of its journal count (see [`parquet`]).
 pub fn existing_keys(path: &Path, format: BatchFormat) -> Result<HashSet<RowKey>, PlanningError> {
+    Ok(existing(path, format)?.0)
+}
+
+/// [`existing_keys`], and the rows of a Parquet output (read once: a run rewrites them).
+fn existing(
+    path: &Path,
+    format: BatchFormat,
+) -> Result<(HashSet<RowKey>, Vec<BatchRow>), PlanningError> {
     let (sink, text) = format.sink(path);
     let mut keys = text.keys_after_repair(&sink)?;
-    if format == BatchFormat::Parquet && path.exists() {
-        keys.extend(parquet::read(path)?.iter().map(BatchRow::key));
-    }
-    Ok(keys)
+    let rows = if format == BatchFormat::Parquet && path.exists() {
+        parquet::read(path)?
+    } else {
+        Vec::new()
+    };
+    keys.extend(rows.iter().map(BatchRow::key));
+    Ok((keys, rows))
 }
 
 /// Runs the spec's shard into `out` (CSV, JSON lines or Parquet by extension), skipping the
@@ -596,7 +607,7 @@ pub fn run_batch(
     let format = BatchFormat::from_path(out)?;
     let ctx = BatchContext::new(model, library, spec)?;
     let cells = batch_cells(spec)?;
-    let done = existing_keys(out, format)?;
+    let (done, mut kept) = existing(out, format)?;
     let todo: Vec<BatchCell> = cells
         .iter()
         .filter(|c| {
@@ -639,15 +650,10 @@ pub fn run_batch(
     }
     drop(file);
     if format == BatchFormat::Parquet {
-        let mut rows = if out.exists() {
-            parquet::read(out)?
-        } else {
-            Vec::new()
-        };
         let journal = std::fs::read_to_string(&sink).map_err(|e| io_error(&sink, e))?;
-        rows.extend(text.parse(&journal, &sink)?);
-        rows.sort_by_key(|r| r.cell);
-        parquet::write(out, &rows)?;
+        kept.extend(text.parse(&journal, &sink)?);
+        kept.sort_by_key(|r| r.cell);
+        parquet::write(out, &kept)?;
         std::fs::remove_file(&sink).map_err(|e| io_error(&sink, e))?;
     }
     let elapsed_s = start.elapsed().as_secs_f64();

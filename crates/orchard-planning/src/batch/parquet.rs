@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use parquet::basic::{Compression, Repetition, Type as PhysicalType};
-use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
+use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DataType, DoubleType, Int64Type};
 use parquet::file::properties::WriterProperties;
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::file::writer::{SerializedColumnWriter, SerializedFileWriter};
@@ -87,67 +87,61 @@ fn split<T>(values: impl Iterator<Item = Option<T>>, optional: bool) -> (Vec<T>,
     (present, optional.then_some(levels))
 }
 
+/// Writes one column of physical type `T` from each row's value (`None`: null).
+fn write_typed<T: DataType>(
+    column: &mut SerializedColumnWriter<'_>,
+    cells: impl Iterator<Item = Option<T::T>>,
+    optional: bool,
+) -> parquet::errors::Result<()> {
+    let (v, d) = split(cells, optional);
+    column.typed::<T>().write_batch(&v, d.as_deref(), None)?;
+    Ok(())
+}
+
 fn write_column(
     column: &mut SerializedColumnWriter<'_>,
     index: usize,
     rows: &[BatchRow],
 ) -> parquet::errors::Result<()> {
     let spec = &COLUMNS[index];
-    let optional = spec.optional;
-    // The table's kinds match its getters (a unit test of `batch` checks), so the other arms
-    // of each `match` below are never taken.
+    let o = spec.optional;
+    // The table's kinds match its getters (a unit test of `batch` checks), so the `_` arms
+    // below are never taken.
     let cells = rows.iter().map(|r| (spec.get)(r));
     match spec.kind {
-        ColumnKind::Count => {
-            let (v, d) = split(
-                cells.map(|c| match c {
-                    Cell::Count(n) => n.map(|n| n as i64),
-                    _ => None,
-                }),
-                optional,
-            );
-            column
-                .typed::<Int64Type>()
-                .write_batch(&v, d.as_deref(), None)?;
-        }
-        ColumnKind::Real => {
-            let (v, d) = split(
-                cells.map(|c| match c {
-                    Cell::Real(x) => x,
-                    _ => None,
-                }),
-                optional,
-            );
-            column
-                .typed::<DoubleType>()
-                .write_batch(&v, d.as_deref(), None)?;
-        }
-        ColumnKind::Flag => {
-            let (v, d) = split(
-                cells.map(|c| match c {
-                    Cell::Flag(b) => b,
-                    _ => None,
-                }),
-                optional,
-            );
-            column
-                .typed::<BoolType>()
-                .write_batch(&v, d.as_deref(), None)?;
-        }
-        ColumnKind::Text => {
-            let (v, d) = split(
-                cells.map(|c| match c {
-                    Cell::Text(s) => s.map(ByteArray::from),
-                    _ => None,
-                }),
-                optional,
-            );
-            column
-                .typed::<ByteArrayType>()
-                .write_batch(&v, d.as_deref(), None)?;
-        }
+        ColumnKind::Count => write_typed::<Int64Type>(
+            column,
+            cells.map(|c| match c {
+                Cell::Count(n) => n.map(|n| n as i64),
+                _ => None,
+            }),
+            o,
+        ),
+        ColumnKind::Real => write_typed::<DoubleType>(
+            column,
+            cells.map(|c| match c {
+                Cell::Real(x) => x,
+                _ => None,
+            }),
+            o,
+        ),
+        ColumnKind::Flag => write_typed::<BoolType>(
+            column,
+            cells.map(|c| match c {
+                Cell::Flag(b) => b,
+                _ => None,
+            }),
+            o,
+        ),
+        ColumnKind::Text => write_typed::<ByteArrayType>(
+            column,
+            cells.map(|c| match c {
+                Cell::Text(s) => s.map(ByteArray::from),
+                _ => None,
+            }),
+            o,
+        ),
     }
-    Ok(())
 }
 
 fn write_file(file: File, rows: &[BatchRow]) -> parquet::errors::Result<()> {

@@ -8,7 +8,6 @@
 
 use std::collections::HashSet;
 use std::fs::OpenOptions;
-use std::io::{BufRead, BufReader};
 use std::path::Path;
 
 use super::{io_error, BatchRow, Cell, ColumnKind, RowKey, COLUMNS};
@@ -106,16 +105,15 @@ impl Text {
     /// The rows of a file's text (complete lines only), in file order.
     pub(super) fn parse(self, text: &str, path: &Path) -> Result<Vec<BatchRow>, PlanningError> {
         let mut rows = Vec::new();
-        for (n, line) in BufReader::new(text.as_bytes()).lines().enumerate() {
-            let line = line.map_err(|e| io_error(path, e))?;
+        for (n, line) in text.lines().enumerate() {
             if line.trim().is_empty() {
                 continue;
             }
             let bad = |what: String| io_error(path, format!("line {}: {what}", n + 1));
             let row = match self {
-                Text::JsonLines => serde_json::from_str(&line).map_err(|e| bad(e.to_string()))?,
+                Text::JsonLines => serde_json::from_str(line).map_err(|e| bad(e.to_string()))?,
                 Text::Csv => {
-                    let f = csv_split(&line);
+                    let f = csv_split(line);
                     if n == 0 {
                         if line != header() {
                             return Err(bad("not a batch CSV header".into()));
