@@ -37,6 +37,7 @@
 //! adc_bits = 10                     # quantisation: range / 2^bits
 //! noise_std_deg = 0.1               # Gaussian, before the ADC
 //! offset_deg = 0.0                  # added to the true angle
+//! samples_per_reading = 16          # ADC conversions averaged per reading (optional, default 1)
 //!
 //! [pid]
 //! kp_v_per_rad = 40.0
@@ -121,6 +122,9 @@ pub struct SensorParams {
     pub noise_std_rad: f64,
     /// Offset added to the true angle, rad.
     pub offset_rad: f64,
+    /// ADC conversions averaged into one reading (each with its own noise, quantised on its
+    /// own), at least 1.
+    pub samples_per_reading: u32,
 }
 
 /// The feed-forward PID of one actuator (SI).
@@ -398,6 +402,16 @@ impl ControlParams {
             }
         }
         non_negative(loc, &s, "noise_std_deg", a.sensor.noise_std_rad)?;
+        if !(1..=MAX_SAMPLES_PER_READING).contains(&a.sensor.samples_per_reading) {
+            return Err(loc.invalid(
+                &s,
+                "samples_per_reading",
+                format!(
+                    "{} is not in 1..={MAX_SAMPLES_PER_READING}",
+                    a.sensor.samples_per_reading
+                ),
+            ));
+        }
         finite(loc, &s, "offset_deg", a.sensor.offset_rad)?;
         let p = sub("pid");
         non_negative(loc, &p, "kp_v_per_rad", a.pid.kp_v_per_rad)?;
@@ -657,7 +671,16 @@ struct SensorSpec {
     adc_bits: u32,
     noise_std_deg: f64,
     offset_deg: f64,
+    #[serde(default = "one_sample")]
+    samples_per_reading: u32,
 }
+
+fn one_sample() -> u32 {
+    1
+}
+
+/// The most ADC conversions one reading may average (a bound on the work per control step).
+pub const MAX_SAMPLES_PER_READING: u32 = 1024;
 
 impl SensorSpec {
     fn to_si(&self) -> SensorParams {
@@ -666,6 +689,7 @@ impl SensorSpec {
             adc_bits: Some(self.adc_bits),
             noise_std_rad: self.noise_std_deg.to_radians(),
             offset_rad: self.offset_deg.to_radians(),
+            samples_per_reading: self.samples_per_reading,
         }
     }
 }

@@ -158,3 +158,21 @@ fn wrong_format_name_is_rejected() {
     let msg = parse(&text).unwrap_err().to_string();
     assert!(msg.contains("format"), "{msg}");
 }
+
+#[test]
+fn samples_per_reading_of_zero_is_rejected_naming_the_field_and_omitting_it_means_one() {
+    let line = CONTROL_TOML
+        .lines()
+        .find(|l| l.starts_with("samples_per_reading"))
+        .expect("the shipped file sets samples_per_reading");
+    let zero = CONTROL_TOML.replace(line, "samples_per_reading = 0");
+    let msg = parse(&zero).unwrap_err().to_string();
+    assert!(msg.contains("sensor.samples_per_reading"), "{msg}");
+    assert!(msg.contains("1..="), "{msg}");
+    let omitted = parse(&CONTROL_TOML.replace(line, "")).unwrap();
+    assert_eq!(omitted.defaults.sensor.samples_per_reading, 1);
+    assert_eq!(
+        ControlParams::builtin().defaults.sensor.samples_per_reading,
+        16
+    );
+}
