@@ -178,10 +178,11 @@ fn halving_the_friction_of_a_held_grasp_fails_static_stability_as_slip() {
 }
 
 #[test]
-fn a_grasp_whose_margin_runs_out_just_below_the_test_acceleration_fails_that_direction_only() {
+fn a_grasp_that_gives_out_just_above_an_acceleration_fails_that_direction_only_after_sliding_below_it(
+) {
     let f = fixture();
-    // The grip and the servos are fixed; raise the test acceleration until the margin runs
-    // out: the grasp then holds just below it and fails just above.
+    // The grip and the servos are fixed; raise the test acceleration until the object slips:
+    // the grasp then holds just below it and fails just above.
     let run = |a: f64| {
         let opts = DynamicOptions {
             acceleration: a,
@@ -210,18 +211,21 @@ fn a_grasp_whose_margin_runs_out_just_below_the_test_acceleration_fails_that_dir
         .map(|d| d.label.as_str())
         .collect();
     assert_eq!(failed.len(), 1, "{failed:?}");
-    // The direction that fails is the one whose margin is least just below the boundary.
+    // Just below the boundary that direction still holds, but only by sliding: a contact
+    // reached its friction cone (least margin 0) and slid onto its limit with the object held
+    // within the motion limits; the directions that never slid keep a positive margin.
     let holding = fails(hi);
-    let weakest = holding
+    let same = holding
         .directions
         .iter()
-        .min_by(|a, b| {
-            a.least_cone_margin_n
-                .unwrap()
-                .total_cmp(&b.least_cone_margin_n.unwrap())
-        })
+        .find(|d| d.label == failed[0])
         .unwrap();
-    assert_eq!(failed[0], weakest.label);
+    assert!(same.holds);
+    assert!(!same.slides.is_empty(), "{same:?}");
+    assert_eq!(same.least_cone_margin_n, Some(0.0));
+    for d in holding.directions.iter().filter(|d| d.slides.is_empty()) {
+        assert!(d.least_cone_margin_n.unwrap() > 0.0, "{d:?}");
+    }
 }
 
 #[test]

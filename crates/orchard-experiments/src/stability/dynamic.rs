@@ -12,17 +12,24 @@
 //! through its linear response ([`crate::stability::held`]): the grip is not re-optimised per
 //! direction, the servos keep their reference and feed-forward and yield through their loop.
 //! Each direction starts from the settled hold (`settle_s` with gravity only), then the
-//! acceleration acts for `sqrt(2 d / a)`; the least cone margin over the move and the contacts
-//! and time of the first slip (a contact leaving its cone) are reported.
+//! acceleration acts for `sqrt(2 d / a)`; the least cone margin over the move is reported. A
+//! contact leaving its cone slides onto its friction limit when the grip re-solved with
+//! sliding still holds the object within the plan's motion limits (5 mm, 5 deg by default;
+//! [`crate::stability::held`], "Slip"): the move goes on, and the slide is reported; otherwise
+//! the object slips and the contacts and time of the slip are reported. At most
+//! [`MAX_SLIDES`] slides per move (more: the grip keeps sliding, a slip).
 
 use nalgebra::{DVector, Vector3};
 use orchard_control::ControlParams;
 use orchard_model::{ActuatorVector, HandModel};
 use serde::Serialize;
 
-use super::held::{servo_for, HeldGrasp, SlipEvent};
+use super::held::{leaving, object_motion, servo_for, slide, HeldGrasp, SlipEvent};
 use super::static_hold::starting_grip;
 use super::ExperimentError;
+
+/// The most slides onto friction limits one move may have before it counts as a slip.
+pub const MAX_SLIDES: usize = 8;
 
 /// Settings of [`dynamic_test`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -52,11 +59,14 @@ pub struct DirectionResult {
     pub label: String,
     /// m/s², H.
     pub acceleration_h: [f64; 3],
-    /// Least cone margin over the move and the contacts, N (`None`: no grip to move).
+    /// Least cone margin over the move and the contacts, N (`None`: no grip to move); 0 once
+    /// a contact has slid onto its friction limit.
     pub least_cone_margin_n: Option<f64>,
     pub holds: bool,
     /// The first slip during the move, if any.
     pub slip: Option<SlipEvent>,
+    /// Contacts that slid onto their friction limits with the object still held, in time order.
+    pub slides: Vec<SlipEvent>,
     /// Why it fails, in words.
     pub reason: Option<String>,
 }
@@ -164,6 +174,7 @@ pub fn dynamic_test(
                     least_cone_margin_n: None,
                     holds: false,
                     slip: slips.into_iter().next(),
+                    slides: Vec::new(),
                     reason: Some(reason),
                 });
                 continue;
@@ -178,33 +189,59 @@ pub fn dynamic_test(
         let mut load = ActuatorVector::zeros(servo.actuator_count());
         let mut least = f64::INFINITY;
         let mut slip = None;
+        let mut slides = Vec::new();
         for k in 0..settle + moving {
             let w = if k < settle { &zero } else { &inertial };
             let u = servo.positions();
             grip.evaluate(u.as_slice(), w);
             if k >= settle {
-                let margins = grip.margins();
-                let out: Vec<String> = margins
-                    .iter()
-                    .zip(&grip.grip.contacts)
-                    .filter(|(m, _)| **m <= 0.0)
-                    .map(|(_, c)| c.name.clone())
-                    .collect();
-                if let Some(m) = margins
+                let out = leaving(&grip);
+                if !out.is_empty() {
+                    let time_s = (k - settle) as f64 * period;
+                    let contacts: Vec<String> = out
+                        .iter()
+                        .map(|&i| grip.grip.contacts[i].name.clone())
+                        .collect();
+                    let slid = if slides.len() < MAX_SLIDES {
+                        slide(held, &grip, u.as_slice(), w)?
+                    } else {
+                        Err(format!("more than {MAX_SLIDES} slides in one move"))
+                    };
+                    match slid {
+                        Ok(new) => {
+                            grip = new;
+                            grip.evaluate(u.as_slice(), w);
+                            // The sliding contacts reached their cones: margin 0.
+                            least = least.min(0.0);
+                            let (shift, turn) = object_motion(held, &grip);
+                            slides.push(SlipEvent {
+                                time_s,
+                                contacts,
+                                outcome: format!(
+                                    "slid onto the friction limit; held (the object moved {:.2} mm, turned {:.2} deg)",
+                                    shift * 1e3,
+                                    turn.to_degrees()
+                                ),
+                            });
+                        }
+                        Err(why) => {
+                            slip = Some(SlipEvent {
+                                time_s,
+                                contacts,
+                                outcome: format!("slips during the move: {why}"),
+                            });
+                            break;
+                        }
+                    }
+                }
+                if let Some(m) = grip
+                    .margins()
                     .iter()
                     .copied()
                     .filter(|m| m.is_finite())
                     .reduce(f64::min)
                 {
                     least = least.min(m);
-                }
-                if !out.is_empty() {
-                    slip = Some(SlipEvent {
-                        time_s: (k - settle) as f64 * period,
-                        contacts: out,
-                        outcome: "slips during the move".into(),
-                    });
-                    break;
                 }
             }
             load.as_mut_slice().copy_from_slice(grip.tau.as_slice());
@@ -213,9 +250,10 @@ pub fn dynamic_test(
         let holds = slip.is_none();
         let reason = slip.as_ref().map(|s| {
             format!(
-                "{label}: {} slips {:.3} s into the move",
+                "{label}: {} slips {:.3} s into the move ({})",
                 s.contacts.join(", "),
-                s.time_s
+                s.time_s,
+                s.outcome.trim_start_matches("slips during the move: ")
             )
         });
         directions.push(DirectionResult {
@@ -224,6 +262,7 @@ pub fn dynamic_test(
             least_cone_margin_n: least.is_finite().then_some(least),
             holds,
             slip,
+            slides,
             reason,
         });
     }

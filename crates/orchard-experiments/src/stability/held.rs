@@ -14,12 +14,18 @@
 //! friction constraint (cone margin, limits at its own force).
 //!
 //! # Slip
-//! A contact whose margin drops to zero slips (a contact that rests on its friction limit in
-//! the held grip, after sliding while the squeeze built up, is not watched: see
-//! the linear grip's `margins`). In the static hold the grip is then re-solved
-//! without it (the other contacts take its load; the servo reference and feed-forward stay
-//! what the controller was given), repeatedly while the re-solved grip has slipping contacts;
-//! a grip that cannot be re-solved, or has no contact left, drops the object.
+//! A contact whose margin drops to zero starts to slide (a contact that rests on its friction
+//! limit in the held grip, after sliding while the squeeze built up, is not watched: see
+//! the linear grip's `margins`). The grip is then re-solved in full, with Coulomb sliding,
+//! under the load of that moment ([`slide`]): the same judge as the grasp plan's
+//! (`orchard_planning::squeeze`): when the re-solved grip holds and the object has moved at
+//! most `max_object_shift_m` and turned at most `max_object_turn_rad` from where the held grip
+//! put it, the contact has slid onto its friction limit and the object is still held (the loop
+//! goes on with the re-solved grip, linearised there). Otherwise the object slips: in the
+//! static hold the grip is then re-solved without the sliding contacts (the other contacts
+//! take their load; the servo reference and feed-forward stay what the controller was given),
+//! repeatedly while the re-solved grip has slipping contacts; a grip that cannot be re-solved,
+//! or has no contact left, drops the object. The dynamic test ends the move there.
 
 use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
 use orchard_control::{ControlParams, HandServo};
@@ -121,12 +127,23 @@ impl HeldGrasp {
         keep: &[usize],
         friction_scale: f64,
     ) -> Result<CompliantGrip, ExperimentError> {
+        self.solve_under(keep, friction_scale, [0.0; 6])
+    }
+
+    /// [`HeldGrasp::solve`] with the extra wrench `extra_wrench` (O, about the centre of mass,
+    /// N and N m) on the object besides its weight.
+    pub fn solve_under(
+        &self,
+        keep: &[usize],
+        friction_scale: f64,
+        extra_wrench: [f64; 6],
+    ) -> Result<CompliantGrip, ExperimentError> {
         let command = GripCommand {
             squeeze: self.squeeze.clone(),
             actuator_stiffness: self.actuator_stiffness.clone(),
             feedforward_torque: self.feedforward.clone(),
             initial_penetration: Some(self.initial_penetration.clone()),
-            extra_wrench: [0.0; 6],
+            extra_wrench,
         };
         solve_grip(
             &self.problem,
@@ -283,6 +300,9 @@ pub(crate) struct LinearGrip {
     lambda0: DVector<f64>,
     tau0: DVector<f64>,
     u_eq: DVector<f64>,
+    /// The extra wrench the grip was solved under (O).
+    w0: DVector<f64>,
+    w_rel: DVector<f64>,
     // Buffers.
     du: DVector<f64>,
     pub lambda: DVector<f64>,
@@ -292,6 +312,16 @@ pub(crate) struct LinearGrip {
 impl LinearGrip {
     /// `None` when the grip does not restrain the object (no linear response).
     pub fn new(held: &HeldGrasp, grip: CompliantGrip, keep: Vec<usize>) -> Option<LinearGrip> {
+        Self::new_at(held, grip, keep, DVector::zeros(6))
+    }
+
+    /// The grip `grip`, solved under the extra wrench `w0` (O), linearised there.
+    pub fn new_at(
+        held: &HeldGrasp,
+        grip: CompliantGrip,
+        keep: Vec<usize>,
+        w0: DVector<f64>,
+    ) -> Option<LinearGrip> {
         let lin = grip.linearization()?;
         let mut u_eq = held.first_contact.as_dvector().clone();
         for (a, d) in grip.actuator_deflection.iter().enumerate() {
@@ -305,6 +335,8 @@ impl LinearGrip {
             tau: DVector::zeros(n),
             du: DVector::zeros(n),
             u_eq,
+            w0,
+            w_rel: DVector::zeros(6),
             lin,
             grip,
             keep,
@@ -317,12 +349,14 @@ impl LinearGrip {
         for (k, x) in self.du.iter_mut().enumerate() {
             *x = u[k] - self.u_eq[k];
         }
+        self.w_rel.copy_from(w_d);
+        self.w_rel -= &self.w0;
         self.lambda.copy_from(&self.lambda0);
         self.lambda.gemv(1.0, &self.lin.l_u, &self.du, 1.0);
-        self.lambda.gemv(1.0, &self.lin.l_w, w_d, 1.0);
+        self.lambda.gemv(1.0, &self.lin.l_w, &self.w_rel, 1.0);
         self.tau.copy_from(&self.tau0);
         self.tau.gemv(1.0, &self.lin.m_u, &self.du, 1.0);
-        self.tau.gemv(1.0, &self.lin.m_w, w_d, 1.0);
+        self.tau.gemv(1.0, &self.lin.m_w, &self.w_rel, 1.0);
     }
 
     /// The loaded contacts' margins (N) at the last evaluation; a separated contact (no
@@ -344,6 +378,71 @@ impl LinearGrip {
             })
             .collect()
     }
+}
+
+/// The contacts of `grip` that are watched and out of their cones (margins <= 0), by index.
+pub(crate) fn leaving(grip: &LinearGrip) -> Vec<usize> {
+    grip.margins()
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| **m <= 0.0)
+        .map(|(i, _)| i)
+        .collect()
+}
+
+/// After watched contacts of `grip` left their cones under the extra wrench `w_d` (O): the
+/// grip re-solved with Coulomb sliding under that load (module docs, "Slip"). `Ok(grip)`: the
+/// contacts slid onto their friction limits and the object is still held, the new grip
+/// linearised at `w_d`; `Err(why)`: the object slips.
+pub(crate) fn slide(
+    held: &HeldGrasp,
+    grip: &LinearGrip,
+    u: &[f64],
+    w_d: &DVector<f64>,
+) -> Result<Result<LinearGrip, String>, ExperimentError> {
+    let extra: [f64; 6] = std::array::from_fn(|k| w_d[k]);
+    let new = held.solve_under(&grip.keep, 1.0, extra)?;
+    if !new.status.holds() {
+        return Ok(Err(format!(
+            "re-solved with sliding, the grip {}",
+            new.status
+        )));
+    }
+    if let Some(m) = held.options.moved_too_far(&new, held.grip()) {
+        return Ok(Err(m));
+    }
+    let status = new.status.to_string();
+    let Some(mut lin) = LinearGrip::new_at(held, new, grip.keep.clone(), w_d.clone()) else {
+        return Ok(Err(format!(
+            "the re-solved grip ({status}) does not restrain the object"
+        )));
+    };
+    // The servos are where the loop put them, not at the re-solved equilibrium: the new grip
+    // must hold there too.
+    lin.evaluate(u, w_d);
+    let out = leaving(&lin);
+    if !out.is_empty() {
+        let names: Vec<&str> = out
+            .iter()
+            .map(|&i| lin.grip.contacts[i].name.as_str())
+            .collect();
+        return Ok(Err(format!(
+            "re-solved with sliding, {} still out of the friction cone at the servos' positions",
+            names.join(", ")
+        )));
+    }
+    Ok(Ok(lin))
+}
+
+/// How far the object of `grip` is from where the held grip put it: shift (m), turn (rad).
+pub(crate) fn object_motion(held: &HeldGrasp, grip: &LinearGrip) -> (f64, f64) {
+    let d: Vec<f64> = (0..6)
+        .map(|k| grip.grip.object_displacement[k] - held.grip().object_displacement[k])
+        .collect();
+    (
+        (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt(),
+        (d[3] * d[3] + d[4] * d[4] + d[5] * d[5]).sqrt(),
+    )
 }
 
 /// Builds the servos of `model` with `params`, noise seeded with `seed`.

@@ -11,10 +11,12 @@
 //! fingers do not touch or are not squeezed) and are not judged: +-20 % of nothing is a band
 //! the noise alone leaves (the print gives no floor; docs/paper-notes.md, defaults).
 //!
-//! Next to it, the slips the model saw ([`crate::stability::held`]): a contact leaving its
-//! friction constraint is reported (and the grip re-solved without it), and counts as a
-//! failure even when the currents stay in their band. Order of failures: the object dropped,
-//! then slip, then the current rule.
+//! Next to it, the slips the model saw ([`crate::stability::held`], "Slip"): a contact
+//! leaving its friction constraint first slides (the grip re-solved with sliding under the
+//! load of that moment); when the object stays within the plan's motion limits it is still
+//! held (reported as a slide, not a failure); otherwise the object slips, which counts as a
+//! failure even when the currents stay in their band (the grip is then re-solved without the
+//! sliding contacts). Order of failures: the object dropped, then slip, then the current rule.
 //!
 //! Disturbances: a force on the object (O frame), piecewise constant over
 //! `disturbance_interval_s`, each component uniform in +-`disturbance_fraction` times the
@@ -29,7 +31,10 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::held::{servo_for, unusable, HeldGrasp, LinearGrip, SlipEvent};
+use super::dynamic::MAX_SLIDES;
+use super::held::{
+    leaving, object_motion, servo_for, slide, unusable, HeldGrasp, LinearGrip, SlipEvent,
+};
 use super::ExperimentError;
 
 /// Settings of [`static_hold`].
@@ -310,6 +315,7 @@ pub fn static_hold(
     let mut first_deviation: Option<StaticFailure> = None;
     let mut done_steps = 0;
     let mut load = ActuatorVector::zeros(n);
+    let mut slides = 0;
     for k in 0..steps {
         let Some(g) = grip.as_mut() else { break };
         let t = servo.time_s();
@@ -320,13 +326,31 @@ pub fn static_hold(
         }
         let u = servo.positions();
         g.evaluate(u.as_slice(), &w_d);
+        let mut slipping = leaving(g);
+        if !slipping.is_empty() && slides < MAX_SLIDES {
+            // Slid onto the friction limit with the object still held, or slips (held.rs).
+            if let Ok(new) = slide(held, g, u.as_slice(), &w_d)? {
+                let contacts: Vec<String> = slipping
+                    .iter()
+                    .map(|&i| g.grip.contacts[i].name.clone())
+                    .collect();
+                *g = new;
+                g.evaluate(u.as_slice(), &w_d);
+                let (shift, turn) = object_motion(held, g);
+                slips.push(SlipEvent {
+                    time_s: t,
+                    contacts,
+                    outcome: format!(
+                        "slid onto the friction limit; held (the object moved {:.2} mm, turned {:.2} deg)",
+                        shift * 1e3,
+                        turn.to_degrees()
+                    ),
+                });
+                slides += 1;
+                slipping = leaving(g);
+            }
+        }
         let margins = g.margins();
-        let slipping: Vec<usize> = margins
-            .iter()
-            .enumerate()
-            .filter(|(_, m)| **m <= 0.0)
-            .map(|(i, _)| i)
-            .collect();
         if !slipping.is_empty() {
             let contacts: Vec<String> = slipping
                 .iter()
