@@ -73,7 +73,7 @@ pub use error::GeometryError;
 pub use model::{GeometryModel, GeometryObject, HandShape};
 pub use object::{ObjectGeometry, ObjectShape};
 pub use proximity::{
-    closest_to_object, closest_to_object_into, hand_proximity, object_proximity, self_collisions,
-    ObjectFilter, Proximity,
+    closest_to_object, closest_to_object_into, hand_distance_bound, hand_proximity,
+    object_proximity, self_collisions, ObjectFilter, Proximity,
 };
 pub use segment::{LinkLabel, Segment};

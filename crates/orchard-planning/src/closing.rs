@@ -9,7 +9,15 @@
 //!   coupled index/ring swing stops when either finger touches) touches the object: its signed
 //!   distance is at most `touch_tolerance` (and at least `-penetration_tolerance`), or
 //! - it reaches the end of its feasible range (the actuator bounds with the joint limits mapped
-//!   through the coupling, [`orchard_kinematics::ActuatorBounds`]).
+//!   through the coupling, [`orchard_kinematics::ActuatorBounds`]), or
+//! - a link it moves touches another part of the hand (the palm, another finger:
+//!   [`ProximityOracle::self_distance`], with [`ClosingOptions::self_contact`]): a finger that
+//!   misses the object closes onto the palm and rests there, it does not pass through it.
+//!   Self-distances are costly (every allowed pair of the hand), so the hand is first closed
+//!   without them; only when that closing ends with a part of the hand inside another (deeper
+//!   than `penetration_tolerance`) is it closed again from the preshape, watching the objects
+//!   that penetrated (and again, up to three times, while new ones do). Objects already within
+//!   the touch band of another part in the preshape are not watched.
 //!
 //! The other actuators keep closing. The closing ends when no actuator moves.
 //!
@@ -53,6 +61,14 @@ pub trait ProximityOracle {
     /// Signed distance (m; negative: penetration depth) of object `i` to the grasped object for
     /// the placements of the last [`ProximityOracle::update`].
     fn distance(&mut self, i: usize) -> f64;
+    /// Signed distance (m) of hand object `i` to the nearest other hand object it may collide
+    /// with (a finger against the palm or another finger), for the placements of the last
+    /// update; `f64::INFINITY` (the default) when the oracle has no self-collision geometry.
+    /// The closing needs it only near contact: an oracle may return a lower bound when the
+    /// true distance is well above [`ClosingOptions::touch_tolerance`] (at least 1 mm).
+    fn self_distance(&mut self, _i: usize) -> f64 {
+        f64::INFINITY
+    }
 }
 
 /// Settings of [`close_hand`].
@@ -67,6 +83,8 @@ pub struct ClosingOptions {
     pub max_displacement: f64,
     /// Most steps before the closing gives up (status [`ClosingStatus::StepLimit`]).
     pub max_steps: usize,
+    /// Stop an actuator when a link it moves touches another part of the hand (module docs).
+    pub self_contact: bool,
 }
 
 impl Default for ClosingOptions {
@@ -76,6 +94,7 @@ impl Default for ClosingOptions {
             penetration_tolerance: 1e-4,
             max_displacement: 2e-3,
             max_steps: 400,
+            self_contact: true,
         }
     }
 }
@@ -90,6 +109,8 @@ pub enum ActuatorStop {
     Touch { link: String },
     /// It reached the end of its feasible range.
     Limit,
+    /// A link it moves touched another part of the hand (`link` is the first one found).
+    SelfContact { link: String },
     /// Still moving when the step limit was reached.
     Moving,
 }
@@ -275,6 +296,72 @@ pub fn close_hand(
         }
     }
     let n_geo = oracle.len();
+    // First without watching for self-contact (cheap); when that closing ends with a part of
+    // the hand in another, again from the preshape watching the objects that penetrate.
+    let first = close_watching(
+        model,
+        closing_model,
+        data,
+        oracle,
+        preshape,
+        synergy,
+        options,
+        &vec![false; n_geo],
+    );
+    if !options.self_contact {
+        return Ok(first);
+    }
+    let mut closing = first;
+    let mut watched = vec![false; n_geo];
+    let mut evaluations = closing.evaluations;
+    for _ in 0..SELF_CONTACT_PASSES {
+        if closing.status != ClosingStatus::Closed {
+            break;
+        }
+        let mut more = false;
+        for (i, w) in watched.iter_mut().enumerate() {
+            if !*w && oracle.self_distance(i) < -options.penetration_tolerance {
+                *w = true;
+                more = true;
+            }
+        }
+        if !more {
+            break;
+        }
+        closing = close_watching(
+            model,
+            closing_model,
+            data,
+            oracle,
+            preshape,
+            synergy,
+            options,
+            &watched,
+        );
+        evaluations += closing.evaluations;
+    }
+    closing.evaluations = evaluations;
+    Ok(closing)
+}
+
+/// Most closings again with more objects watched for self-contact (module docs).
+const SELF_CONTACT_PASSES: usize = 3;
+
+/// The closing loop of [`close_hand`] (checked input), watching the objects `watched` for
+/// self-contact.
+#[allow(clippy::too_many_arguments)]
+fn close_watching(
+    model: &HandModel,
+    closing_model: &ClosingModel,
+    data: &mut KinematicsData,
+    oracle: &mut dyn ProximityOracle,
+    preshape: &ActuatorVector,
+    synergy: &ActuatorVector,
+    options: &ClosingOptions,
+    watched: &[bool],
+) -> Closing {
+    let n_act = model.actuator_count();
+    let n_geo = oracle.len();
     let links: Vec<usize> = (0..n_geo).map(|i| oracle.link(i).0).collect();
     let reach: Vec<f64> = (0..n_geo).map(|i| oracle.reach(i)).collect();
     let n_links = model.links().len();
@@ -284,12 +371,17 @@ pub fn close_hand(
         .map(|a| (synergy[a] == 0.0).then_some(ActuatorStop::Held))
         .collect();
     let mut dist = vec![f64::INFINITY; n_geo];
+    // Self-contact: per object its distance to the rest of the hand, and whether it is watched.
+    let mut self_dist = vec![f64::INFINITY; n_geo];
+    let mut watched = watched.to_vec();
     let mut evaluations = 0usize;
 
     let evaluate = |u: &ActuatorVector,
                     data: &mut KinematicsData,
                     oracle: &mut dyn ProximityOracle,
                     dist: &mut [f64],
+                    self_dist: &mut [f64],
+                    watched: &[bool],
                     which: &dyn Fn(usize) -> bool|
      -> JointVector {
         let q = model.joints_from_actuators(u);
@@ -298,20 +390,37 @@ pub fn close_hand(
         for (i, d) in dist.iter_mut().enumerate() {
             if which(i) {
                 *d = oracle.distance(i);
+                if watched[i] {
+                    self_dist[i] = oracle.self_distance(i);
+                }
             }
         }
         q
     };
 
-    let mut q = evaluate(&u, data, oracle, &mut dist, &|_| true);
+    let mut q = evaluate(
+        &u,
+        data,
+        oracle,
+        &mut dist,
+        &mut self_dist,
+        &watched,
+        &|_| true,
+    );
     evaluations += 1;
+    for i in 0..n_geo {
+        if self_dist[i] <= options.touch_tolerance {
+            watched[i] = false;
+            self_dist[i] = f64::INFINITY;
+        }
+    }
     if let Some((i, &d)) = dist
         .iter()
         .enumerate()
         .filter(|(_, d)| **d < -options.penetration_tolerance)
         .min_by(|a, b| a.1.total_cmp(b.1))
     {
-        return Ok(Closing {
+        return Closing {
             status: ClosingStatus::PreshapePenetrates {
                 link: model.links()[links[i]].name.clone(),
                 depth: -d,
@@ -326,7 +435,7 @@ pub fn close_hand(
             distances: dist,
             steps: 0,
             evaluations,
-        });
+        };
     }
 
     let mut steps = 0usize;
@@ -343,6 +452,14 @@ pub fn close_hand(
                 .find(|&i| dist[i] <= options.touch_tolerance && closing_model.moves[a][links[i]])
             {
                 stops[a] = Some(ActuatorStop::Touch {
+                    link: model.links()[links[i]].name.clone(),
+                });
+                continue;
+            }
+            if let Some(i) = (0..n_geo).find(|&i| {
+                self_dist[i] <= options.touch_tolerance && closing_model.moves[a][links[i]]
+            }) {
+                stops[a] = Some(ActuatorStop::SelfContact {
                     link: model.links()[links[i]].name.clone(),
                 });
                 continue;
@@ -405,20 +522,33 @@ pub fn close_hand(
         // Try the step; halve while it penetrates too deep.
         let moving = |i: usize| active.iter().any(|&a| closing_model.moves[a][links[i]]);
         let mut trial_dist = dist.clone();
+        let mut trial_self = self_dist.clone();
         let mut accepted = false;
         for _ in 0..40 {
             let mut trial = u.clone();
             for &a in &active {
                 trial[a] = (u[a] + h * synergy[a]).min(closing_model.bounds.limits[a].upper);
             }
-            let q_trial = evaluate(&trial, data, oracle, &mut trial_dist, &moving);
+            let q_trial = evaluate(
+                &trial,
+                data,
+                oracle,
+                &mut trial_dist,
+                &mut trial_self,
+                &watched,
+                &moving,
+            );
             evaluations += 1;
-            let too_deep =
-                (0..n_geo).any(|i| moving(i) && trial_dist[i] < -options.penetration_tolerance);
+            let too_deep = (0..n_geo).any(|i| {
+                moving(i)
+                    && (trial_dist[i] < -options.penetration_tolerance
+                        || trial_self[i] < -options.penetration_tolerance)
+            });
             if !too_deep {
                 u = trial;
                 q = q_trial;
                 dist.copy_from_slice(&trial_dist);
+                self_dist.copy_from_slice(&trial_self);
                 accepted = true;
                 break;
             }
@@ -435,10 +565,25 @@ pub fn close_hand(
                     stops[a] = Some(ActuatorStop::Touch {
                         link: model.links()[links[i]].name.clone(),
                     });
+                } else if let Some(i) = (0..n_geo).find(|&i| {
+                    closing_model.moves[a][links[i]]
+                        && trial_self[i] < -options.penetration_tolerance
+                }) {
+                    stops[a] = Some(ActuatorStop::SelfContact {
+                        link: model.links()[links[i]].name.clone(),
+                    });
                 }
             }
             // Restore the data to the accepted configuration.
-            q = evaluate(&u, data, oracle, &mut dist, &|_| true);
+            q = evaluate(
+                &u,
+                data,
+                oracle,
+                &mut dist,
+                &mut self_dist,
+                &watched,
+                &|_| true,
+            );
             evaluations += 1;
         }
         last_h = h;
@@ -448,7 +593,7 @@ pub fn close_hand(
         .into_iter()
         .map(|s| s.unwrap_or(ActuatorStop::Moving))
         .collect();
-    Ok(Closing {
+    Closing {
         status,
         actuator_positions: u,
         joint_positions: q,
@@ -457,7 +602,7 @@ pub fn close_hand(
         distances: dist,
         steps,
         evaluations,
-    })
+    }
 }
 
 /// Sum of the joint rates of the active revolute DOFs on the path to link `l`: the link's

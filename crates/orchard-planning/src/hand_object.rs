@@ -26,7 +26,8 @@ use nalgebra::{Isometry3, Matrix2, Point3, Unit, Vector2, Vector3};
 use orchard_contact::hertz::Surface;
 use orchard_contact::ContactFrame;
 use orchard_geometry::{
-    object_proximity, GeometryData, GeometryModel, HandShape, ObjectGeometry, Proximity, Segment,
+    hand_distance_bound, hand_proximity, object_proximity, GeometryData, GeometryModel, HandShape,
+    ObjectGeometry, Proximity, Segment,
 };
 use orchard_model::LinkId;
 use orchard_object::Shape;
@@ -57,7 +58,28 @@ pub struct GeometryOracle<'a> {
     object: &'a ObjectGeometry,
     hand_from_object: Isometry3<f64>,
     reach: Vec<f64>,
+    /// Per hand object, the others it may collide with (the geometry model's allowed pairs).
+    partners: Vec<Vec<usize>>,
+    /// Per hand object, how far its points lie at most from its core segment
+    /// ([`GeometryData::core_h`]), m.
+    spread: Vec<f64>,
 }
+
+/// How far the points of `shape` lie at most from its core segment, m.
+fn core_spread(shape: &HandShape) -> f64 {
+    match shape {
+        HandShape::Capsule { radius, .. } | HandShape::Sphere { radius, .. } => *radius,
+        HandShape::Box { half_extents, .. } => half_extents.norm(),
+        HandShape::Cylinder {
+            radius,
+            half_length,
+            ..
+        } => radius.hypot(*half_length),
+    }
+}
+
+/// Self distances at least this large are reported as a lower bound (bounding spheres), m.
+const SELF_DISTANCE_EXACT_BELOW: f64 = 1e-3;
 
 /// The largest distance of a primitive's points from its link origin, m.
 fn primitive_reach(shape: &HandShape) -> f64 {
@@ -88,12 +110,23 @@ impl<'a> GeometryOracle<'a> {
             .iter()
             .map(|o| primitive_reach(&o.shape))
             .collect();
+        let mut partners = vec![Vec::new(); geometry.len()];
+        for &(i, j) in geometry.pairs() {
+            partners[i].push(j);
+            partners[j].push(i);
+        }
         Self {
             geometry,
             data: GeometryData::new(geometry),
             object,
             hand_from_object,
             reach,
+            partners,
+            spread: geometry
+                .objects()
+                .iter()
+                .map(|o| core_spread(&o.shape))
+                .collect(),
         }
     }
 
@@ -129,6 +162,36 @@ impl ProximityOracle for GeometryOracle<'_> {
     }
     fn distance(&mut self, i: usize) -> f64 {
         self.proximity(i).distance()
+    }
+    /// Exact below [`SELF_DISTANCE_EXACT_BELOW`] (and for two capsules or spheres); above it
+    /// possibly a lower bound ([`hand_distance_bound`]; the closing needs the distance only
+    /// near contact).
+    fn self_distance(&mut self, i: usize) -> f64 {
+        let sphere = |k: usize| {
+            let (a, b) = self.data.core_h(k);
+            (
+                nalgebra::center(&a, &b),
+                0.5 * (b - a).norm() + self.spread[k],
+            )
+        };
+        let (ci, ri) = sphere(i);
+        self.partners[i]
+            .iter()
+            .map(|&j| {
+                // Bounding spheres first (a few ns), then the cores, then the exact query.
+                let (cj, rj) = sphere(j);
+                let far = (ci - cj).norm() - ri - rj;
+                if far >= SELF_DISTANCE_EXACT_BELOW {
+                    return far;
+                }
+                let (bound, exact) = hand_distance_bound(self.geometry, &self.data, i, j);
+                if exact || bound >= SELF_DISTANCE_EXACT_BELOW {
+                    bound
+                } else {
+                    hand_proximity(self.geometry, &self.data, i, j).distance()
+                }
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 }
 

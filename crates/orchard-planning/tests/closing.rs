@@ -156,6 +156,9 @@ fn power_closing_on_a_sphere_stops_every_finger_on_touch_or_limit_without_penetr
                 let upper = cm.bounds().limits[a].upper;
                 assert!((c.actuator_positions[a] - upper).abs() < 1e-9, "{name}");
             }
+            ActuatorStop::SelfContact { link } => {
+                panic!("{name}: self-contact at {link}, but this oracle has no hand geometry")
+            }
             ActuatorStop::Moving => panic!("{name} still moving"),
         }
     }

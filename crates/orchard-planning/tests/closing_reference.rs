@@ -1,12 +1,16 @@
 //! The closing's stepping (conservative advancement with growing steps and halving) against a
 //! brute-force reference written here: every actuator advanced by one tiny fixed step at a
 //! time, each stopped at the first configuration where a link it moves is within the touch
-//! tolerance, or at its limit. The reference needs no speed bound and no step control, so it
+//! tolerance of the object or (self-contact, for the watched objects) of another part of the
+//! hand (every allowed pair of a watched object queried exactly at every step; objects
+//! already in touch at the preshape not watched), or at its limit. As the rule says, the
+//! first closing watches nothing; while a closing ends with objects inside other parts of the
+//! hand, they are watched too and the hand closed again (at most three more times). The reference needs no speed bound and no step control, so it
 //! checks that the fast path loses no contact and stops where the rule says, on the real
 //! geometry of the orchard hand and the gestures of the Table 2 groups.
 
 use nalgebra::Vector3;
-use orchard_geometry::{GeometryModel, ObjectGeometry};
+use orchard_geometry::{hand_proximity, GeometryModel, ObjectGeometry};
 use orchard_kinematics::{forward_kinematics, KinematicsData};
 use orchard_model::builtin::orchard_hand;
 use orchard_model::{ActuatorVector, HandModel};
@@ -28,6 +32,7 @@ const HAND_SPAN_M: f64 = 0.25;
 enum Kind {
     Held,
     Touch,
+    SelfContact,
     Limit,
     Moving,
 }
@@ -36,6 +41,7 @@ fn kind(s: &ActuatorStop) -> Kind {
     match s {
         ActuatorStop::Held => Kind::Held,
         ActuatorStop::Touch { .. } => Kind::Touch,
+        ActuatorStop::SelfContact { .. } => Kind::SelfContact,
         ActuatorStop::Limit => Kind::Limit,
         ActuatorStop::Moving => Kind::Moving,
     }
@@ -44,11 +50,71 @@ fn kind(s: &ActuatorStop) -> Kind {
 /// The fixed-step reference closing: final actuator positions and stop kinds.
 fn reference_closing(
     model: &HandModel,
+    geometry: &GeometryModel,
     closing_model: &ClosingModel,
-    oracle: &mut dyn ProximityOracle,
+    oracle: &mut GeometryOracle<'_>,
     preshape: &ActuatorVector,
     synergy: &ActuatorVector,
     options: &ClosingOptions,
+) -> (ActuatorVector, Vec<Kind>) {
+    let n_geo = oracle.len();
+    let mut watched = vec![false; n_geo];
+    let mut out = reference_pass(
+        model,
+        geometry,
+        closing_model,
+        oracle,
+        preshape,
+        synergy,
+        options,
+        &watched,
+    );
+    for _ in 0..3 {
+        // The final configuration of the last pass: which objects are inside another part.
+        let mut kin = KinematicsData::new(model);
+        forward_kinematics(model, &mut kin, &model.joints_from_actuators(&out.0));
+        oracle.update(&kin.hand_from_link);
+        let mut more = false;
+        for &(i, j) in geometry.pairs() {
+            if hand_proximity(geometry, oracle.data(), i, j).distance()
+                < -options.penetration_tolerance
+            {
+                for k in [i, j] {
+                    if !watched[k] {
+                        watched[k] = true;
+                        more = true;
+                    }
+                }
+            }
+        }
+        if !more {
+            break;
+        }
+        out = reference_pass(
+            model,
+            geometry,
+            closing_model,
+            oracle,
+            preshape,
+            synergy,
+            options,
+            &watched,
+        );
+    }
+    out
+}
+
+/// One fixed-step closing watching `watched` for self-contact.
+#[allow(clippy::too_many_arguments)]
+fn reference_pass(
+    model: &HandModel,
+    geometry: &GeometryModel,
+    closing_model: &ClosingModel,
+    oracle: &mut GeometryOracle<'_>,
+    preshape: &ActuatorVector,
+    synergy: &ActuatorVector,
+    options: &ClosingOptions,
+    watched: &[bool],
 ) -> (ActuatorVector, Vec<Kind>) {
     let n_act = model.actuator_count();
     let limits = &closing_model.bounds().limits;
@@ -59,18 +125,43 @@ fn reference_closing(
         .map(|a| (synergy[a] == 0.0).then_some(Kind::Held))
         .collect();
     let mut data = KinematicsData::new(model);
+    let mut watched = watched.to_vec();
+    let mut first = true;
     for _ in 0..200_000 {
         forward_kinematics(model, &mut data, &model.joints_from_actuators(&u));
         oracle.update(&data.hand_from_link);
         let d: Vec<f64> = (0..oracle.len()).map(|i| oracle.distance(i)).collect();
+        // Exact distances of every allowed pair of hand objects, per watched object the least.
+        let mut self_d = vec![f64::INFINITY; oracle.len()];
+        for &(i, j) in geometry.pairs() {
+            let dist = hand_proximity(geometry, oracle.data(), i, j).distance();
+            self_d[i] = self_d[i].min(dist);
+            self_d[j] = self_d[j].min(dist);
+        }
+        if first {
+            // Objects in touch at the preshape are not watched.
+            for (w, sd) in watched.iter_mut().zip(&self_d) {
+                if *sd <= options.touch_tolerance {
+                    *w = false;
+                }
+            }
+            first = false;
+        }
+        let self_touch: Vec<bool> = (0..oracle.len())
+            .map(|i| watched[i] && self_d[i] <= options.touch_tolerance)
+            .collect();
         for a in 0..n_act {
             if stops[a].is_some() {
                 continue;
             }
             let touches = (0..oracle.len())
                 .any(|i| d[i] <= options.touch_tolerance && closing_model.moves(a, oracle.link(i)));
+            let self_touches =
+                (0..oracle.len()).any(|i| self_touch[i] && closing_model.moves(a, oracle.link(i)));
             if touches {
                 stops[a] = Some(Kind::Touch);
+            } else if self_touches {
+                stops[a] = Some(Kind::SelfContact);
             } else if u[a] >= limits[a].upper - 1e-12 {
                 stops[a] = Some(Kind::Limit);
             }
@@ -142,6 +233,7 @@ fn closing_each_table2_gesture_stops_where_a_fixed_fine_step_reference_stops() {
             let mut oracle = GeometryOracle::new(&geometry, &object_geometry, pose);
             let (u_ref, kinds_ref) = reference_closing(
                 &model,
+                &geometry,
                 &closing_model,
                 &mut oracle,
                 &target.preshape,
@@ -166,4 +258,74 @@ fn closing_each_table2_gesture_stops_where_a_fixed_fine_step_reference_stops() {
         }
     }
     assert!(compared >= 9, "{compared} closings compared");
+}
+
+#[test]
+fn a_hand_closing_on_nothing_stops_its_fingers_at_the_palm_instead_of_passing_through() {
+    // The branch grasp closed with the object far away: every finger closes to its limits.
+    let model = orchard_hand();
+    let geometry = GeometryModel::from_hand(&model).unwrap();
+    let closing_model = ClosingModel::new(&model).unwrap();
+    let library = GestureLibrary::builtin();
+    let object = builtin_object("branch_8").unwrap();
+    let gesture = library
+        .gesture("branch_grasp")
+        .unwrap()
+        .validate_for(&model)
+        .unwrap();
+    let target = plan_target(&gesture, &object).unwrap();
+    let object_geometry = ObjectGeometry::new(object.shape().unwrap()).unwrap();
+    let mut far = target.nominal_hand_from_object;
+    far.translation.vector += Vector3::new(10.0, 10.0, 10.0);
+    let close = |self_contact: bool| {
+        let mut oracle = GeometryOracle::new(&geometry, &object_geometry, far);
+        let mut kin = KinematicsData::new(&model);
+        let options = ClosingOptions {
+            self_contact,
+            ..ClosingOptions::default()
+        };
+        let c = close_hand(
+            &model,
+            &closing_model,
+            &mut kin,
+            &mut oracle,
+            &target.preshape,
+            &target.synergy,
+            &options,
+        )
+        .unwrap();
+        oracle.update(&kin.hand_from_link);
+        let deepest = geometry
+            .pairs()
+            .iter()
+            .map(|&(i, j)| hand_proximity(&geometry, oracle.data(), i, j).distance())
+            .fold(f64::INFINITY, f64::min);
+        (c, deepest)
+    };
+    let tol = ClosingOptions::default().penetration_tolerance;
+    let (through, deepest_through) = close(false);
+    assert_eq!(through.status, ClosingStatus::Closed);
+    assert!(
+        deepest_through < -1e-3,
+        "without self-contact a finger ends inside the hand: {deepest_through}"
+    );
+    let (stopped, deepest_stopped) = close(true);
+    assert_eq!(stopped.status, ClosingStatus::Closed);
+    assert!(
+        stopped
+            .stops
+            .iter()
+            .any(|s| matches!(s, ActuatorStop::SelfContact { .. })),
+        "{:?}",
+        stopped.stops
+    );
+    assert!(
+        deepest_stopped >= -tol - 1e-9,
+        "with self-contact nothing penetrates deeper than the tolerance: {deepest_stopped}"
+    );
+    // Nothing touches the object in either closing.
+    assert!(stopped
+        .stops
+        .iter()
+        .all(|s| !matches!(s, ActuatorStop::Touch { .. })));
 }
