@@ -14,7 +14,7 @@
 //! Next to it, the slips the model saw ([`crate::stability::held`], "Slip"): a contact
 //! leaving its friction constraint first slides (the grip re-solved with sliding under the
 //! load of that moment); when the object stays within the plan's motion limits it is still
-//! held (reported as a slide, not a failure); otherwise the object slips, which counts as a
+//! held (reported among the slides, not a failure); otherwise the object slips, which counts as a
 //! failure even when the currents stay in their band (the grip is then re-solved without the
 //! sliding contacts). Order of failures: the object dropped, then slip, then the current rule.
 //!
@@ -167,8 +167,11 @@ pub struct StaticHoldReport {
     pub failure: Option<StaticFailure>,
     /// The paper's rule alone (currents within +-20 %).
     pub current_rule_holds: bool,
-    /// The slips the model saw, in time order.
+    /// The slips the model saw (the object slipped), in time order.
     pub slips: Vec<SlipEvent>,
+    /// Contacts that slid onto their friction limits with the object still held, in time
+    /// order.
+    pub slides: Vec<SlipEvent>,
     /// The compliant grip before the hold.
     pub initial_grip: CompliantGripStatus,
     /// Least cone margin over the hold and the contacts still held, N.
@@ -315,7 +318,7 @@ pub fn static_hold(
     let mut first_deviation: Option<StaticFailure> = None;
     let mut done_steps = 0;
     let mut load = ActuatorVector::zeros(n);
-    let mut slides = 0;
+    let mut slides = Vec::new();
     for k in 0..steps {
         let Some(g) = grip.as_mut() else { break };
         let t = servo.time_s();
@@ -327,7 +330,7 @@ pub fn static_hold(
         let u = servo.positions();
         g.evaluate(u.as_slice(), &w_d);
         let mut slipping = leaving(g);
-        if !slipping.is_empty() && slides < MAX_SLIDES {
+        if !slipping.is_empty() && slides.len() < MAX_SLIDES {
             // Slid onto the friction limit with the object still held, or slips (held.rs).
             if let Ok(new) = slide(held, g, u.as_slice(), &w_d)? {
                 let contacts: Vec<String> = slipping
@@ -337,7 +340,7 @@ pub fn static_hold(
                 *g = new;
                 g.evaluate(u.as_slice(), &w_d);
                 let (shift, turn) = object_motion(held, g);
-                slips.push(SlipEvent {
+                slides.push(SlipEvent {
                     time_s: t,
                     contacts,
                     outcome: format!(
@@ -346,7 +349,6 @@ pub fn static_hold(
                         turn.to_degrees()
                     ),
                 });
-                slides += 1;
                 slipping = leaving(g);
             }
         }
@@ -469,6 +471,7 @@ pub fn static_hold(
         failure,
         current_rule_holds,
         slips,
+        slides,
         initial_grip: held.grip().status.clone(),
         least_cone_margin_n: least,
         actuators,
