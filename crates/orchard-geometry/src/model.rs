@@ -76,6 +76,22 @@ pub enum HandShape {
 }
 
 impl HandShape {
+    /// How far the shape's points lie at most from its core segment
+    /// ([`crate::GeometryData::core_h`]), m, and whether exactly so everywhere along it (a
+    /// capsule or sphere: its radius; a box: its half-diagonal; a cylinder: the half-diagonal
+    /// of its section).
+    pub fn core_spread(&self) -> (f64, bool) {
+        match self {
+            HandShape::Capsule { radius, .. } | HandShape::Sphere { radius, .. } => (*radius, true),
+            HandShape::Box { half_extents, .. } => (half_extents.norm(), false),
+            HandShape::Cylinder {
+                radius,
+                half_length,
+                ..
+            } => (radius.hypot(*half_length), false),
+        }
+    }
+
     /// The shape frame in the link frame: the identity for capsules and spheres (their points
     /// are link coordinates), the primitive's pose for boxes and cylinders.
     pub fn link_from_shape(&self) -> Isometry3<f64> {

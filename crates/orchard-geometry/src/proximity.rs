@@ -314,9 +314,8 @@ pub fn hand_proximity(model: &GeometryModel, data: &GeometryData, i: usize, j: u
 
 /// A lower bound of the signed distance between hand objects `i` and `j`, m, from their cores
 /// ([`GeometryData::core_h`]): the distance between the core segments less, per object, how
-/// far its points lie from its core (the radius of a capsule or sphere, which makes the bound
-/// exact for two of them; the half-diagonal of a box; the half-diagonal of a cylinder's
-/// section). About 20 ns: a broad phase for [`hand_proximity`]. The flag says whether it is
+/// far its points lie from its core ([`HandShape::core_spread`], exact for two capsules or
+/// spheres). About 20 ns: a broad phase for [`hand_proximity`]. The flag says whether it is
 /// exact (both capsules or spheres).
 pub fn hand_distance_bound(
     model: &GeometryModel,
@@ -324,17 +323,8 @@ pub fn hand_distance_bound(
     i: usize,
     j: usize,
 ) -> (f64, bool) {
-    let spread = |k: usize| match &model.objects()[k].shape {
-        HandShape::Capsule { radius, .. } | HandShape::Sphere { radius, .. } => (*radius, true),
-        HandShape::Box { half_extents, .. } => (half_extents.norm(), false),
-        HandShape::Cylinder {
-            radius,
-            half_length,
-            ..
-        } => (radius.hypot(*half_length), false),
-    };
-    let (ri, ei) = spread(i);
-    let (rj, ej) = spread(j);
+    let (ri, ei) = model.objects()[i].shape.core_spread();
+    let (rj, ej) = model.objects()[j].shape.core_spread();
     let (a1, b1) = data.core_h(i);
     let (a2, b2) = data.core_h(j);
     let (c1, c2) = crate::closed_form::segment_segment(&a1, &b1, &a2, &b2);

@@ -296,39 +296,13 @@ pub fn close_hand(
         }
     }
     let n_geo = oracle.len();
-    // First without watching for self-contact (cheap); when that closing ends with a part of
-    // the hand in another, again from the preshape watching the objects that penetrate.
-    let first = close_watching(
-        model,
-        closing_model,
-        data,
-        oracle,
-        preshape,
-        synergy,
-        options,
-        &vec![false; n_geo],
-    );
-    if !options.self_contact {
-        return Ok(first);
-    }
-    let mut closing = first;
+    // First without watching for self-contact (cheap); while a closing ends with a part of the
+    // hand in another, again from the preshape watching the objects that penetrate.
     let mut watched = vec![false; n_geo];
-    let mut evaluations = closing.evaluations;
-    for _ in 0..SELF_CONTACT_PASSES {
-        if closing.status != ClosingStatus::Closed {
-            break;
-        }
-        let mut more = false;
-        for (i, w) in watched.iter_mut().enumerate() {
-            if !*w && oracle.self_distance(i) < -options.penetration_tolerance {
-                *w = true;
-                more = true;
-            }
-        }
-        if !more {
-            break;
-        }
-        closing = close_watching(
+    let mut evaluations = 0;
+    let mut pass = 0;
+    loop {
+        let mut closing = close_watching(
             model,
             closing_model,
             data,
@@ -339,9 +313,24 @@ pub fn close_hand(
             &watched,
         );
         evaluations += closing.evaluations;
+        let mut more = false;
+        if options.self_contact
+            && pass < SELF_CONTACT_PASSES
+            && closing.status == ClosingStatus::Closed
+        {
+            for (i, w) in watched.iter_mut().enumerate() {
+                if !*w && oracle.self_distance(i) < -options.penetration_tolerance {
+                    *w = true;
+                    more = true;
+                }
+            }
+        }
+        if !more {
+            closing.evaluations = evaluations;
+            return Ok(closing);
+        }
+        pass += 1;
     }
-    closing.evaluations = evaluations;
-    Ok(closing)
 }
 
 /// Most closings again with more objects watched for self-contact (module docs).

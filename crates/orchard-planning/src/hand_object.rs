@@ -65,19 +65,6 @@ pub struct GeometryOracle<'a> {
     spread: Vec<f64>,
 }
 
-/// How far the points of `shape` lie at most from its core segment, m.
-fn core_spread(shape: &HandShape) -> f64 {
-    match shape {
-        HandShape::Capsule { radius, .. } | HandShape::Sphere { radius, .. } => *radius,
-        HandShape::Box { half_extents, .. } => half_extents.norm(),
-        HandShape::Cylinder {
-            radius,
-            half_length,
-            ..
-        } => radius.hypot(*half_length),
-    }
-}
-
 /// Self distances at least this large are reported as a lower bound (bounding spheres), m.
 const SELF_DISTANCE_EXACT_BELOW: f64 = 1e-3;
 
@@ -125,7 +112,7 @@ impl<'a> GeometryOracle<'a> {
             spread: geometry
                 .objects()
                 .iter()
-                .map(|o| core_spread(&o.shape))
+                .map(|o| o.shape.core_spread().0)
                 .collect(),
         }
     }

@@ -97,11 +97,7 @@ impl SqueezeOptions {
     /// Why the object of `grip` has slipped in the hand (it moved or turned more than the
     /// limits from where it was in `reference`), or `None`.
     pub fn moved_too_far(&self, grip: &CompliantGrip, reference: &CompliantGrip) -> Option<String> {
-        let d: Vec<f64> = (0..6)
-            .map(|k| grip.object_displacement[k] - reference.object_displacement[k])
-            .collect();
-        let shift = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        let turn = (d[3] * d[3] + d[4] * d[4] + d[5] * d[5]).sqrt();
+        let (shift, turn) = object_motion(grip, reference);
         if shift > self.max_object_shift_m {
             Some(format!(
                 "the object moves {:.2} mm in the hand (limit {:.2} mm)",
@@ -118,6 +114,17 @@ impl SqueezeOptions {
             None
         }
     }
+}
+
+/// How far the object of `grip` is from where it was in `reference`: shift (m) and turn (rad)
+/// of the object displacement's difference.
+pub fn object_motion(grip: &CompliantGrip, reference: &CompliantGrip) -> (f64, f64) {
+    let d: [f64; 6] =
+        std::array::from_fn(|k| grip.object_displacement[k] - reference.object_displacement[k]);
+    (
+        (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt(),
+        (d[3] * d[3] + d[4] * d[4] + d[5] * d[5]).sqrt(),
+    )
 }
 
 /// The squeeze command per actuator (rad): `squeeze_rad` times the synergy scaled to a largest

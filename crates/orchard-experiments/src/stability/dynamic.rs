@@ -17,19 +17,16 @@
 //! sliding still holds the object within the plan's motion limits (5 mm, 5 deg by default;
 //! [`crate::stability::held`], "Slip"): the move goes on, and the slide is reported; otherwise
 //! the object slips and the contacts and time of the slip are reported. At most
-//! [`MAX_SLIDES`] slides per move (more: the grip keeps sliding, a slip).
+//! [`crate::stability::held::MAX_SLIDES`] slides per move (more: the grip keeps sliding, a slip).
 
 use nalgebra::{DVector, Vector3};
 use orchard_control::ControlParams;
 use orchard_model::{ActuatorVector, HandModel};
 use serde::Serialize;
 
-use super::held::{leaving, object_motion, servo_for, slide, HeldGrasp, SlipEvent};
+use super::held::{leaving, servo_for, slide, HeldGrasp, SlipEvent, MAX_SLIDES};
 use super::static_hold::starting_grip;
 use super::ExperimentError;
-
-/// The most slides onto friction limits one move may have before it counts as a slip.
-pub const MAX_SLIDES: usize = 8;
 
 /// Settings of [`dynamic_test`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -198,37 +195,26 @@ pub fn dynamic_test(
                 let out = leaving(&grip);
                 if !out.is_empty() {
                     let time_s = (k - settle) as f64 * period;
-                    let contacts: Vec<String> = out
-                        .iter()
-                        .map(|&i| grip.grip.contacts[i].name.clone())
-                        .collect();
                     let slid = if slides.len() < MAX_SLIDES {
-                        slide(held, &grip, u.as_slice(), w)?
+                        slide(held, &grip, &out, time_s, u.as_slice(), w)?
                     } else {
                         Err(format!("more than {MAX_SLIDES} slides in one move"))
                     };
                     match slid {
-                        Ok(new) => {
+                        Ok((new, event)) => {
                             grip = new;
-                            grip.evaluate(u.as_slice(), w);
                             // The sliding contacts reached their cones: margin 0.
                             least = least.min(0.0);
-                            let (shift, turn) = object_motion(held, &grip);
-                            slides.push(SlipEvent {
-                                time_s,
-                                contacts,
-                                outcome: format!(
-                                    "slid onto the friction limit; held (the object moved {:.2} mm, turned {:.2} deg)",
-                                    shift * 1e3,
-                                    turn.to_degrees()
-                                ),
-                            });
+                            slides.push(event);
                         }
                         Err(why) => {
                             slip = Some(SlipEvent {
                                 time_s,
-                                contacts,
-                                outcome: format!("slips during the move: {why}"),
+                                contacts: out
+                                    .iter()
+                                    .map(|&i| grip.grip.contacts[i].name.clone())
+                                    .collect(),
+                                outcome: why,
                             });
                             break;
                         }
@@ -253,7 +239,7 @@ pub fn dynamic_test(
                 "{label}: {} slips {:.3} s into the move ({})",
                 s.contacts.join(", "),
                 s.time_s,
-                s.outcome.trim_start_matches("slips during the move: ")
+                s.outcome
             )
         });
         directions.push(DirectionResult {

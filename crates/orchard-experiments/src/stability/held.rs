@@ -390,16 +390,22 @@ pub(crate) fn leaving(grip: &LinearGrip) -> Vec<usize> {
         .collect()
 }
 
-/// After watched contacts of `grip` left their cones under the extra wrench `w_d` (O): the
-/// grip re-solved with Coulomb sliding under that load (module docs, "Slip"). `Ok(grip)`: the
-/// contacts slid onto their friction limits and the object is still held, the new grip
-/// linearised at `w_d`; `Err(why)`: the object slips.
+/// The most slides onto friction limits one hold or move may have; more count as a slip.
+pub const MAX_SLIDES: usize = 8;
+
+/// After the watched contacts `out` of `grip` left their cones at time `time_s` under the
+/// extra wrench `w_d` (O), the actuators at `u`: the grip re-solved with Coulomb sliding under
+/// that load (module docs, "Slip"). `Ok((grip, event))`: the contacts slid onto their friction
+/// limits and the object is still held; the new grip is linearised at `w_d` and evaluated at
+/// `(u, w_d)`, where no watched contact is out of its cone. `Err(why)`: the object slips.
 pub(crate) fn slide(
     held: &HeldGrasp,
     grip: &LinearGrip,
+    out: &[usize],
+    time_s: f64,
     u: &[f64],
     w_d: &DVector<f64>,
-) -> Result<Result<LinearGrip, String>, ExperimentError> {
+) -> Result<Result<(LinearGrip, SlipEvent), String>, ExperimentError> {
     let extra: [f64; 6] = std::array::from_fn(|k| w_d[k]);
     let new = held.solve_under(&grip.keep, 1.0, extra)?;
     if !new.status.holds() {
@@ -420,9 +426,9 @@ pub(crate) fn slide(
     // The servos are where the loop put them, not at the re-solved equilibrium: the new grip
     // must hold there too.
     lin.evaluate(u, w_d);
-    let out = leaving(&lin);
-    if !out.is_empty() {
-        let names: Vec<&str> = out
+    let still = leaving(&lin);
+    if !still.is_empty() {
+        let names: Vec<&str> = still
             .iter()
             .map(|&i| lin.grip.contacts[i].name.as_str())
             .collect();
@@ -431,18 +437,20 @@ pub(crate) fn slide(
             names.join(", ")
         )));
     }
-    Ok(Ok(lin))
-}
-
-/// How far the object of `grip` is from where the held grip put it: shift (m), turn (rad).
-pub(crate) fn object_motion(held: &HeldGrasp, grip: &LinearGrip) -> (f64, f64) {
-    let d: Vec<f64> = (0..6)
-        .map(|k| grip.grip.object_displacement[k] - held.grip().object_displacement[k])
-        .collect();
-    (
-        (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt(),
-        (d[3] * d[3] + d[4] * d[4] + d[5] * d[5]).sqrt(),
-    )
+    let (shift, turn) = orchard_planning::squeeze::object_motion(&lin.grip, held.grip());
+    let event = SlipEvent {
+        time_s,
+        contacts: out
+            .iter()
+            .map(|&i| grip.grip.contacts[i].name.clone())
+            .collect(),
+        outcome: format!(
+            "slid onto the friction limit; held (the object moved {:.2} mm, turned {:.2} deg)",
+            shift * 1e3,
+            turn.to_degrees()
+        ),
+    };
+    Ok(Ok((lin, event)))
 }
 
 /// Builds the servos of `model` with `params`, noise seeded with `seed`.

@@ -31,9 +31,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::dynamic::MAX_SLIDES;
 use super::held::{
-    leaving, object_motion, servo_for, slide, unusable, HeldGrasp, LinearGrip, SlipEvent,
+    leaving, servo_for, slide, unusable, HeldGrasp, LinearGrip, SlipEvent, MAX_SLIDES,
 };
 use super::ExperimentError;
 
@@ -332,24 +331,11 @@ pub fn static_hold(
         let mut slipping = leaving(g);
         if !slipping.is_empty() && slides.len() < MAX_SLIDES {
             // Slid onto the friction limit with the object still held, or slips (held.rs).
-            if let Ok(new) = slide(held, g, u.as_slice(), &w_d)? {
-                let contacts: Vec<String> = slipping
-                    .iter()
-                    .map(|&i| g.grip.contacts[i].name.clone())
-                    .collect();
+            if let Ok((new, event)) = slide(held, g, &slipping, t, u.as_slice(), &w_d)? {
+                // Evaluated at (u, w_d), where no watched contact is out of its cone.
                 *g = new;
-                g.evaluate(u.as_slice(), &w_d);
-                let (shift, turn) = object_motion(held, g);
-                slides.push(SlipEvent {
-                    time_s: t,
-                    contacts,
-                    outcome: format!(
-                        "slid onto the friction limit; held (the object moved {:.2} mm, turned {:.2} deg)",
-                        shift * 1e3,
-                        turn.to_degrees()
-                    ),
-                });
-                slipping = leaving(g);
+                slides.push(event);
+                slipping.clear();
             }
         }
         let margins = g.margins();
