@@ -321,6 +321,19 @@ const FRICTION_COMPONENTS: [usize; 3] = [0, 1, 5];
 /// twice the limit 0.9997 of the limit.
 const SLIDING_SHARPNESS: f64 = 8.0;
 
+/// `(g, dg/dr)` of the regularised Coulomb law at `r > 0`: `g = (1 + r^p)^(-1/p)` with
+/// `p` = [`SLIDING_SHARPNESS`] = 8, so `r^8` by squaring and `q^(-1/8)` by three square roots
+/// (`powf` was a tenth of a squeezed grip's time); `dg/dr = -r^(p-1) q^(-1/p-1)`.
+fn sliding_scale(r: f64) -> (f64, f64) {
+    const _: () = assert!(SLIDING_SHARPNESS == 8.0);
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let q = 1.0 + r8;
+    let g = 1.0 / q.sqrt().sqrt().sqrt();
+    (g, -(r8 / r) * g / q)
+}
+
 struct Layout {
     /// Per contact: column offset, number of components, index of the normal component.
     contacts: Vec<(usize, usize, usize)>,
@@ -477,7 +490,10 @@ pub fn compliant_grip(
     for a in 0..n_act {
         z[6 + a] = 0.5 * s[a];
     }
-    let eval = |z: &DVector<f64>, stiff: &[Frozen]| {
+    // The contact forces and residual at `z`; with `want_tangent`, also the contacts' tangent
+    // stiffness (block diagonal, one block per contact; an empty matrix otherwise: the line
+    // search needs only the residual).
+    let eval = |z: &DVector<f64>, stiff: &[Frozen], want_tangent: bool| {
         let x = z.rows(0, 6);
         let du = z.rows(6, n_act);
         let mut delta = &ja * du - g.transpose() * x;
@@ -486,7 +502,16 @@ pub fn compliant_grip(
         }
         let mut lambda = DVector::zeros(m);
         let mut sliding_ratio_out = vec![0.0; layout.contacts.len()];
-        let mut tangent = DMatrix::zeros(m, m);
+        let mut tangent = if want_tangent {
+            DMatrix::zeros(m, m)
+        } else {
+            DMatrix::zeros(0, 0)
+        };
+        let mut set_tangent = |r: usize, c: usize, v: f64| {
+            if want_tangent {
+                tangent[(r, c)] = v;
+            }
+        };
         for (i, &(off, len, kn)) in layout.contacts.iter().enumerate() {
             let dn = delta[off + kn];
             if dn > 0.0 {
@@ -494,12 +519,12 @@ pub fn compliant_grip(
                 let f_n = k_h[i] * dn * sq;
                 let dfn = 1.5 * k_h[i] * sq;
                 lambda[off + kn] = f_n;
-                tangent[(off + kn, off + kn)] = dfn;
+                set_tangent(off + kn, off + kn, dfn);
                 let k = &stiff[i].k;
                 for j in 0..len {
                     if j != kn {
                         lambda[off + j] = k[j] * delta[off + j];
-                        tangent[(off + j, off + j)] = k[j];
+                        set_tangent(off + j, off + j, k[j]);
                     }
                 }
                 if options.coulomb_sliding {
@@ -527,12 +552,8 @@ pub fn compliant_grip(
                         .sqrt();
                     let limit = mus[i] * f_n;
                     if load > 0.0 && limit > 0.0 {
-                        let p = SLIDING_SHARPNESS;
                         let r = load / limit;
-                        let q = 1.0 + r.powf(p);
-                        let g = q.powf(-1.0 / p);
-                        // dg/dr
-                        let dg = -r.powf(p - 1.0) * q.powf(-1.0 / p - 1.0);
+                        let (g, dg) = sliding_scale(r);
                         let mut v = [0.0; 3];
                         for (b, &(l, wl)) in fric.iter().enumerate() {
                             v[b] = lambda[off + l] / wl;
@@ -548,9 +569,9 @@ pub fn compliant_grip(
                                 if a == b {
                                     d += g * k[j];
                                 }
-                                tangent[(off + j, off + l)] = d;
+                                set_tangent(off + j, off + l, d);
                             }
-                            tangent[(off + j, off + kn)] = e_j * dg * dr_dn;
+                            set_tangent(off + j, off + kn, e_j * dg * dr_dn);
                             lambda[off + j] = e_j * g;
                         }
                         sliding_ratio_out[i] = r;
@@ -570,6 +591,10 @@ pub fn compliant_grip(
         (delta, lambda, tangent, grad, sliding_ratio_out)
     };
     let merit = |grad: &DVector<f64>| grad.component_mul(&scale).norm();
+    // B = [-G^T, J A] (m x n): the contact deformations per unit of the state.
+    let mut b = DMatrix::zeros(m, n);
+    b.view_mut((0, 0), (m, 6)).copy_from(&(-g.transpose()));
+    b.view_mut((0, 6), (m, n_act)).copy_from(&ja);
 
     let mut iterations = 0;
     let mut converged = false;
@@ -579,7 +604,7 @@ pub fn compliant_grip(
         let mut mu = 0.0_f64;
         converged = false;
         for _ in 0..options.max_newton_iterations {
-            let (_, lambda, tangent, grad, _) = eval(&z, &stiff);
+            let (_, lambda, tangent, grad, _) = eval(&z, &stiff, true);
             let sum_fn: f64 = layout
                 .contacts
                 .iter()
@@ -592,10 +617,13 @@ pub fn compliant_grip(
                 break;
             }
             iterations += 1;
-            let mut b = DMatrix::zeros(m, n);
-            b.view_mut((0, 0), (m, 6)).copy_from(&(-g.transpose()));
-            b.view_mut((0, 6), (m, n_act)).copy_from(&ja);
-            let mut h = b.transpose() * &tangent * &b;
+            // H = B^T K_t B, contact by contact (K_t is block diagonal).
+            let mut h = DMatrix::zeros(n, n);
+            for &(off, len, _) in &layout.contacts {
+                let bi = b.rows(off, len);
+                let ti = tangent.view((off, off), (len, len));
+                h += bi.transpose() * (ti * bi);
+            }
             for a in 0..n_act {
                 h[(6 + a, 6 + a)] += ku[a];
             }
@@ -616,7 +644,7 @@ pub fn compliant_grip(
                 let mut t = 1.0;
                 for _ in 0..40 {
                     let zt = &z + t * &step;
-                    let (_, _, _, gt, _) = eval(&zt, &stiff);
+                    let (_, _, _, gt, _) = eval(&zt, &stiff, false);
                     if merit(&gt) < phi * (1.0 - 1e-4 * t) {
                         z = zt;
                         accepted = true;
@@ -654,7 +682,7 @@ pub fn compliant_grip(
         }
         // Re-evaluate the non-normal stiffnesses at the new normal forces (and, with sliding,
         // scale a sliding contact's friction components onto its limit).
-        let (_, lambda, _, _, _) = eval(&z, &stiff);
+        let (_, lambda, _, _, _) = eval(&z, &stiff, false);
         let new: Vec<Frozen> = layout
             .contacts
             .iter()
@@ -682,7 +710,7 @@ pub fn compliant_grip(
         }
     }
     // Re-check the reported solution.
-    let (delta, lambda, tangent, grad, sliding_ratio) = eval(&z, &stiff);
+    let (delta, lambda, tangent, grad, sliding_ratio) = eval(&z, &stiff, true);
     let gl = &g * &lambda;
     let equilibrium_residual = (gl + w).norm();
     let actuator_residual = grad.rows(6, n_act).norm();
