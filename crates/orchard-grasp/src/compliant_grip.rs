@@ -31,6 +31,19 @@
 //! damping when it is singular; backtracking on the residual norm), with the non-normal
 //! stiffnesses frozen per outer iteration and re-evaluated at the new normal forces until the
 //! normal forces settle.
+//!
+//! **The load path.** Newton's method starts with the actuators half-way to the squeeze and
+//! the object where it is. When that does not converge (a contact that has not closed has
+//! neither force nor stiffness, so from that start a perturbed grasp can hang on too few
+//! contacts to be restrained), the grip is solved again along the way it is loaded: the
+//! squeeze alone, then the external wrench applied, starting from that solution, as the
+//! fingers close on a supported object that is then let go. (Applying the wrench in quarters
+//! gave the same Table 2 verdicts at a third more cost.)
+//! With sliding the answer can depend on the path (the law is not an energy); the load path is
+//! the physical one. The report names both failures when neither converges. On the Table 2
+//! trials this made group c's plan stable and lifted group b from 1 to 2 of 3 trials
+//! (docs/paper-notes.md).
+//!
 //! The solution is re-checked (force and actuator residuals) before it is reported; each
 //! contact is checked against its friction constraint (cone margin with the patch limits at
 //! its own force). The elastic model has no slip: a contact outside its cone is reported as
@@ -234,8 +247,11 @@ pub struct CompliantGrip {
     pub equilibrium_residual: f64,
     /// `||A^T J^T lambda - K_u (s - du) - tau_ff||`, N m.
     pub actuator_residual: f64,
-    /// Newton iterations over all outer iterations.
+    /// Newton iterations over all outer iterations (and both attempts, module docs).
     pub iterations: usize,
+    /// Whether the grip was solved on the load path (module docs): the direct solve did not
+    /// converge.
+    pub load_path: bool,
     /// `lambda`, `G`'s column order.
     pub lambda: Vec<f64>,
     #[serde(skip)]
@@ -320,6 +336,10 @@ const FRICTION_COMPONENTS: [usize; 3] = [0, 1, 5];
 /// at the elastic load equal to the limit the friction force is `2^(-1/p)` = 0.917 of it, at
 /// twice the limit 0.9997 of the limit.
 const SLIDING_SHARPNESS: f64 = 8.0;
+
+/// Where Newton's method starts: the actuators this fraction of the way to the squeeze
+/// command, the object where it is.
+const START_FRACTION: f64 = 0.5;
 
 /// `(g, dg/dr)` of the regularised Coulomb law at `r > 0`: `g = (1 + r^p)^(-1/p)` with
 /// `p` = [`SLIDING_SHARPNESS`] = 8, so `r^8` by squaring and `q^(-1/8)` by three square roots
@@ -484,12 +504,19 @@ pub fn compliant_grip(
         })
         .collect();
 
-    // State z = [x; du], start with the fingers half-way to the reference.
+    // State z = [x; du]: the object where it is, the actuators a fraction of the way to the
+    // squeeze command ([`START_FRACTIONS`]).
     let n = 6 + n_act;
-    let mut z = DVector::zeros(n);
-    for a in 0..n_act {
-        z[6 + a] = 0.5 * s[a];
-    }
+    let start_at = |fraction: f64| {
+        let mut z = DVector::zeros(n);
+        for a in 0..n_act {
+            z[6 + a] = fraction * s[a];
+        }
+        z
+    };
+    let mut z = start_at(START_FRACTION);
+    // The fraction of the external wrench `w` applied (1 but on the load path below).
+    let load = std::cell::Cell::new(1.0f64);
     // The contact forces and residual at `z`; with `want_tangent`, also the contacts' tangent
     // stiffness (block diagonal, one block per contact; an empty matrix otherwise: the line
     // search needs only the residual).
@@ -582,7 +609,7 @@ pub fn compliant_grip(
         let gl = &g * &lambda;
         let mut grad = DVector::zeros(n);
         for r in 0..6 {
-            grad[r] = -(gl[r] + w[r]);
+            grad[r] = -(gl[r] + load.get() * w[r]);
         }
         let tau = ja.transpose() * &lambda;
         for a in 0..n_act {
@@ -598,117 +625,154 @@ pub fn compliant_grip(
 
     let mut iterations = 0;
     let mut converged = false;
-    let mut settled = false;
+    let mut settled;
     let mut last_reason = String::new();
-    for outer in 0..options.max_outer_iterations {
-        let mut mu = 0.0_f64;
-        converged = false;
-        for _ in 0..options.max_newton_iterations {
-            let (_, lambda, tangent, grad, _) = eval(&z, &stiff, true);
-            let sum_fn: f64 = layout
-                .contacts
-                .iter()
-                .map(|&(off, _, kn)| lambda[off + kn])
-                .sum();
-            let target = options.tolerance * 1f64.max(w.norm()).max(sum_fn);
-            let phi = merit(&grad);
-            if phi <= target {
-                converged = true;
-                break;
+    let mut failures: Vec<String> = Vec::new();
+    // The direct solve; when it does not converge, the load path (module docs): the squeeze
+    // alone, then the wrench applied from that solution.
+    let direct: &[(Option<f64>, f64)] = &[(Some(START_FRACTION), 1.0)];
+    let path: &[(Option<f64>, f64)] = &[(Some(START_FRACTION), 0.0), (None, 1.0)];
+    let attempts: &[&[(Option<f64>, f64)]] = if w.norm() > 0.0 {
+        &[direct, path]
+    } else {
+        &[direct]
+    };
+    'attempts: for (attempt, stages) in attempts.iter().enumerate() {
+        for &(restart, fraction) in stages.iter() {
+            if let Some(start) = restart {
+                z = start_at(start);
+                stiff = (0..contacts.len()).map(|i| stiff_at(i, 1.0)).collect();
             }
-            iterations += 1;
-            // H = B^T K_t B, contact by contact (K_t is block diagonal).
-            let mut h = DMatrix::zeros(n, n);
-            for &(off, len, _) in &layout.contacts {
-                let bi = b.rows(off, len);
-                let ti = tangent.view((off, off), (len, len));
-                h += bi.transpose() * (ti * bi);
-            }
-            for a in 0..n_act {
-                h[(6 + a, 6 + a)] += ku[a];
-            }
-            let hmax = h.diagonal().amax().max(1e-300);
-            let mut accepted = false;
-            for _try in 0..12 {
-                let mut hd = h.clone();
-                if mu > 0.0 {
-                    for r in 0..n {
-                        hd[(r, r)] += mu * hmax;
-                    }
-                }
-                let Some(step) = hd.lu().solve(&grad) else {
-                    mu = if mu == 0.0 { 1e-12 } else { mu * 100.0 };
-                    continue;
-                };
-                let step = -step;
-                let mut t = 1.0;
-                for _ in 0..40 {
-                    let zt = &z + t * &step;
-                    let (_, _, _, gt, _) = eval(&zt, &stiff, false);
-                    if merit(&gt) < phi * (1.0 - 1e-4 * t) {
-                        z = zt;
-                        accepted = true;
+            load.set(fraction);
+            settled = false;
+            last_reason.clear();
+            for outer in 0..options.max_outer_iterations {
+                let mut mu = 0.0_f64;
+                converged = false;
+                for _ in 0..options.max_newton_iterations {
+                    let (_, lambda, tangent, grad, _) = eval(&z, &stiff, true);
+                    let sum_fn: f64 = layout
+                        .contacts
+                        .iter()
+                        .map(|&(off, _, kn)| lambda[off + kn])
+                        .sum();
+                    let target = options.tolerance * 1f64.max(load.get() * w.norm()).max(sum_fn);
+                    let phi = merit(&grad);
+                    if phi <= target {
+                        converged = true;
                         break;
                     }
-                    t *= 0.5;
+                    iterations += 1;
+                    // H = B^T K_t B, contact by contact (K_t is block diagonal).
+                    let mut h = DMatrix::zeros(n, n);
+                    for &(off, len, _) in &layout.contacts {
+                        let bi = b.rows(off, len);
+                        let ti = tangent.view((off, off), (len, len));
+                        h += bi.transpose() * (ti * bi);
+                    }
+                    for a in 0..n_act {
+                        h[(6 + a, 6 + a)] += ku[a];
+                    }
+                    let hmax = h.diagonal().amax().max(1e-300);
+                    let mut accepted = false;
+                    for _try in 0..12 {
+                        let mut hd = h.clone();
+                        if mu > 0.0 {
+                            for r in 0..n {
+                                hd[(r, r)] += mu * hmax;
+                            }
+                        }
+                        let Some(step) = hd.lu().solve(&grad) else {
+                            mu = if mu == 0.0 { 1e-12 } else { mu * 100.0 };
+                            continue;
+                        };
+                        let step = -step;
+                        let mut t = 1.0;
+                        for _ in 0..40 {
+                            let zt = &z + t * &step;
+                            let (_, _, _, gt, _) = eval(&zt, &stiff, false);
+                            if merit(&gt) < phi * (1.0 - 1e-4 * t) {
+                                z = zt;
+                                accepted = true;
+                                break;
+                            }
+                            t *= 0.5;
+                        }
+                        if accepted {
+                            mu *= 0.1;
+                            if mu < 1e-14 {
+                                mu = 0.0;
+                            }
+                            break;
+                        }
+                        mu = if mu == 0.0 { 1e-12 } else { mu * 100.0 };
+                    }
+                    if !accepted {
+                        last_reason = format!(
+                    "no descent step (residual {phi:.3e}); the loaded contacts may not restrain the object"
+                );
+                        break;
+                    }
                 }
-                if accepted {
-                    mu *= 0.1;
-                    if mu < 1e-14 {
-                        mu = 0.0;
+                if !converged {
+                    if last_reason.is_empty() {
+                        last_reason = format!(
+                            "{} Newton iterations without convergence",
+                            options.max_newton_iterations
+                        );
                     }
                     break;
                 }
-                mu = if mu == 0.0 { 1e-12 } else { mu * 100.0 };
+                if settled {
+                    break;
+                }
+                // Re-evaluate the non-normal stiffnesses at the new normal forces (and, with sliding,
+                // scale a sliding contact's friction components onto its limit).
+                let (_, lambda, _, _, _) = eval(&z, &stiff, false);
+                let new: Vec<Frozen> = layout
+                    .contacts
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &(off, _, kn))| stiff_at(i, lambda[off + kn]))
+                    .collect();
+                let change = new
+                    .iter()
+                    .zip(&stiff)
+                    .flat_map(|(a, b)| {
+                        a.k.iter()
+                            .chain(std::iter::once(&a.e_n))
+                            .zip(b.k.iter().chain(std::iter::once(&b.e_n)))
+                            .map(|(x, y)| (x - y).abs() / y.abs().max(1e-300))
+                    })
+                    .fold(0.0, f64::max);
+                stiff = new;
+                settled = change <= options.stiffness_tolerance;
+                if outer + 1 == options.max_outer_iterations {
+                    converged = false;
+                    last_reason = format!(
+                        "{} stiffness updates without settling (last relative change {change:.1e})",
+                        options.max_outer_iterations
+                    );
+                }
             }
-            if !accepted {
-                last_reason = format!(
-                    "no descent step (residual {phi:.3e}); the loaded contacts may not restrain the object"
-                );
-                break;
+            if !converged {
+                failures.push(if attempt == 0 {
+                    format!("directly: {last_reason}")
+                } else {
+                    format!(
+                        "on the load path, at {:.0} % of the load: {last_reason}",
+                        100.0 * fraction
+                    )
+                });
+                continue 'attempts;
             }
         }
-        if !converged {
-            if last_reason.is_empty() {
-                last_reason = format!(
-                    "{} Newton iterations without convergence",
-                    options.max_newton_iterations
-                );
-            }
-            break;
-        }
-        if settled {
-            break;
-        }
-        // Re-evaluate the non-normal stiffnesses at the new normal forces (and, with sliding,
-        // scale a sliding contact's friction components onto its limit).
-        let (_, lambda, _, _, _) = eval(&z, &stiff, false);
-        let new: Vec<Frozen> = layout
-            .contacts
-            .iter()
-            .enumerate()
-            .map(|(i, &(off, _, kn))| stiff_at(i, lambda[off + kn]))
-            .collect();
-        let change = new
-            .iter()
-            .zip(&stiff)
-            .flat_map(|(a, b)| {
-                a.k.iter()
-                    .chain(std::iter::once(&a.e_n))
-                    .zip(b.k.iter().chain(std::iter::once(&b.e_n)))
-                    .map(|(x, y)| (x - y).abs() / y.abs().max(1e-300))
-            })
-            .fold(0.0, f64::max);
-        stiff = new;
-        settled = change <= options.stiffness_tolerance;
-        if outer + 1 == options.max_outer_iterations {
-            converged = false;
-            last_reason = format!(
-                "{} stiffness updates without settling (last relative change {change:.1e})",
-                options.max_outer_iterations
-            );
-        }
+        break;
     }
+    if !converged && failures.len() > 1 {
+        last_reason = failures.join("; ");
+    }
+    load.set(1.0);
     // Re-check the reported solution.
     let (delta, lambda, tangent, grad, sliding_ratio) = eval(&z, &stiff, true);
     let gl = &g * &lambda;
@@ -797,6 +861,7 @@ pub fn compliant_grip(
         equilibrium_residual,
         actuator_residual,
         iterations,
+        load_path: converged && failures.len() == 1,
         lambda: lambda.iter().copied().collect(),
         tangent,
         g,

@@ -409,3 +409,52 @@ fn with_coulomb_sliding_a_weight_above_the_squeezes_friction_finds_no_equilibriu
     let grip = compliant_grip(&p, &command(2, 0.05), &sliding()).unwrap();
     assert!(!grip.status.holds(), "{}", grip.status);
 }
+
+#[test]
+fn a_grip_the_direct_solve_misses_is_found_on_the_load_path_and_balances_the_weight() {
+    // Two opposed fingers with a gap of half their squeeze travel: from the half-way start
+    // both contacts are just closing, with no force and no stiffness, and the direct solve
+    // with sliding finds no descent step; along the load path (squeeze alone, then the
+    // weight applied from there) the same grip is solved.
+    let dirs = [Vector3::x(), -Vector3::x()];
+    let (mass, squeeze) = (0.138, 0.1);
+    let gap = 0.5 * LEVER * squeeze;
+    let p = problem(&dirs, &[LEVER; 2], 0.8, mass, Vector3::new(0.0, -9.81, 0.0));
+    let mut c = command(2, squeeze);
+    c.initial_penetration = Some(vec![-gap; 2]);
+    let grip = compliant_grip(&p, &c, &sliding()).unwrap();
+    assert_eq!(grip.status, CompliantGripStatus::Holds, "{grip:?}");
+    assert!(
+        grip.load_path,
+        "solved directly: the case no longer tests the load path"
+    );
+    assert!(
+        grip.equilibrium_residual < 1e-9,
+        "{}",
+        grip.equilibrium_residual
+    );
+    // The spring balance with the gap: k_u (s - du) = L K_h (L du - gap)^(3/2).
+    let k_h = hertz_constant();
+    let h = |du: f64| K_U * (squeeze - du) - LEVER * k_h * (LEVER * du - gap).max(0.0).powf(1.5);
+    let (mut lo, mut hi) = (0.0, squeeze);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if h(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let expected = K_U * (squeeze - 0.5 * (lo + hi)) / LEVER;
+    for (i, contact) in grip.contacts.iter().enumerate() {
+        assert!(
+            (contact.normal_force - expected).abs() < 1e-6 * expected,
+            "{}: {} vs {expected}",
+            contact.name,
+            contact.normal_force
+        );
+        // By symmetry each finger carries half the weight, upwards.
+        let f = force_o(&p, i, contact);
+        assert!((f.y - 0.5 * mass * 9.81).abs() < 1e-9, "{f:?}");
+    }
+}
