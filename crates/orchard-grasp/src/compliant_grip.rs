@@ -504,17 +504,17 @@ pub fn compliant_grip(
         })
         .collect();
 
-    // State z = [x; du]: the object where it is, the actuators a fraction of the way to the
-    // squeeze command ([`START_FRACTIONS`]).
+    // State z = [x; du]: the object where it is, the actuators [`START_FRACTION`] of the way
+    // to the squeeze command.
     let n = 6 + n_act;
-    let start_at = |fraction: f64| {
+    let start = || {
         let mut z = DVector::zeros(n);
         for a in 0..n_act {
-            z[6 + a] = fraction * s[a];
+            z[6 + a] = START_FRACTION * s[a];
         }
         z
     };
-    let mut z = start_at(START_FRACTION);
+    let mut z = start();
     // The fraction of the external wrench `w` applied (1 but on the load path below).
     let load = std::cell::Cell::new(1.0f64);
     // The contact forces and residual at `z`; with `want_tangent`, also the contacts' tangent
@@ -628,19 +628,20 @@ pub fn compliant_grip(
     let mut settled;
     let mut last_reason = String::new();
     let mut failures: Vec<String> = Vec::new();
-    // The direct solve; when it does not converge, the load path (module docs): the squeeze
-    // alone, then the wrench applied from that solution.
-    let direct: &[(Option<f64>, f64)] = &[(Some(START_FRACTION), 1.0)];
-    let path: &[(Option<f64>, f64)] = &[(Some(START_FRACTION), 0.0), (None, 1.0)];
-    let attempts: &[&[(Option<f64>, f64)]] = if w.norm() > 0.0 {
+    // Stages as (restart from the start, fraction of the load). The direct solve from the
+    // start; when it does not converge, the load path (module docs): the squeeze alone from the
+    // start again, then the wrench applied from that solution.
+    let direct: &[(bool, f64)] = &[(false, 1.0)];
+    let path: &[(bool, f64)] = &[(true, 0.0), (false, 1.0)];
+    let attempts: &[&[(bool, f64)]] = if w.norm() > 0.0 {
         &[direct, path]
     } else {
         &[direct]
     };
     'attempts: for (attempt, stages) in attempts.iter().enumerate() {
         for &(restart, fraction) in stages.iter() {
-            if let Some(start) = restart {
-                z = start_at(start);
+            if restart {
+                z = start();
                 stiff = (0..contacts.len()).map(|i| stiff_at(i, 1.0)).collect();
             }
             load.set(fraction);

@@ -200,14 +200,15 @@ impl ConeProgram {
             settings: *opts,
             equilibrate: coefficient_spread(&nzval) > EQUILIBRATE_ABOVE_SPREAD,
         };
+        if !key.reusable() {
+            let mut solver = new_solver(&key, nzval, &self.q, &self.b)?;
+            solver.solve();
+            return Ok(read_solution(&solver.solution));
+        }
         SOLVERS.with_borrow_mut(|cache| -> Result<Solution, GraspError> {
             let solver = cache.solver_for(key, nzval, &self.q, &self.b)?;
             solver.solve();
-            let solution = read_solution(&solver.solution);
-            if !cache.entries[0].0.reusable() {
-                cache.entries.remove(0);
-            }
-            Ok(solution)
+            Ok(read_solution(&solver.solution))
         })
     }
 }
@@ -280,8 +281,8 @@ impl ProgramShape {
 /// Shapes kept per thread.
 const CACHED_SHAPES: usize = 8;
 
-/// Programs with more variables than this (hundreds of contacts) are solved by a solver that is
-/// dropped after the solve, so a thread never keeps a large one.
+/// Programs with more variables than this (hundreds of contacts) get a solver of their own that
+/// is dropped after the solve, so a thread never keeps a large one.
 const MAX_CACHED_VARIABLES: usize = 2000;
 
 thread_local! {
@@ -308,9 +309,9 @@ pub(crate) fn reused_solves() -> usize {
 }
 
 impl SolverCache {
-    /// A solver for `shape` holding the data `nzval` (of `A`, in the shape's pattern), `q` and
-    /// `b`: a cached one with its data overwritten, else a new one (cached in place of the
-    /// least recently used).
+    /// A solver for the reusable `shape` holding the data `nzval` (of `A`, in the shape's
+    /// pattern), `q` and `b`: a cached one with its data overwritten, else a new one (cached in
+    /// place of the least recently used).
     #[allow(clippy::ptr_arg)] // clarabel's data updates take sized data (`Vec`)
     fn solver_for(
         &mut self,
@@ -319,12 +320,7 @@ impl SolverCache {
         q: &Vec<f64>,
         b: &Vec<f64>,
     ) -> Result<&mut DefaultSolver<f64>, GraspError> {
-        let cached = if shape.reusable() {
-            self.entries.iter().position(|(s, _)| *s == shape)
-        } else {
-            None
-        };
-        if let Some(k) = cached {
+        if let Some(k) = self.entries.iter().position(|(s, _)| *s == shape) {
             #[cfg(test)]
             REUSED.set(REUSED.get() + 1);
             let entry = self.entries.remove(k);
@@ -342,41 +338,51 @@ impl SolverCache {
                 }
             }
         }
-        let a = CscMatrix::new(
-            shape.m,
-            shape.n,
-            shape.colptr.clone(),
-            shape.rowval.clone(),
-            nzval,
-        );
-        let p = CscMatrix::zeros((shape.n, shape.n));
-        let cones: Vec<SupportedConeT<f64>> = shape
-            .blocks
-            .iter()
-            .map(|&(k, d)| match k {
-                Kind::Zero => SupportedConeT::ZeroConeT(d),
-                Kind::Nonneg => SupportedConeT::NonnegativeConeT(d),
-                Kind::Soc => SupportedConeT::SecondOrderConeT(d),
-            })
-            .collect();
-        let opts = &shape.settings;
-        let settings = DefaultSettings {
-            verbose: false,
-            max_iter: opts.max_iter,
-            tol_feas: opts.tolerance,
-            tol_gap_abs: opts.tolerance,
-            tol_gap_rel: opts.tolerance,
-            iterative_refinement_enable: opts.iterative_refinement,
-            presolve_enable: false,
-            equilibrate_enable: shape.equilibrate,
-            ..DefaultSettings::default()
-        };
-        let solver = DefaultSolver::new(&p, q, &a, b, &cones, settings)
-            .map_err(|e| GraspError::SolverSetup(e.to_string()))?;
+        let solver = new_solver(&shape, nzval, q, b)?;
         self.entries.truncate(CACHED_SHAPES - 1);
         self.entries.insert(0, (shape, solver));
         Ok(&mut self.entries[0].1)
     }
+}
+
+/// A new clarabel solver for `shape` holding the data `nzval` (of `A`), `q` and `b`.
+fn new_solver(
+    shape: &ProgramShape,
+    nzval: Vec<f64>,
+    q: &[f64],
+    b: &[f64],
+) -> Result<DefaultSolver<f64>, GraspError> {
+    let a = CscMatrix::new(
+        shape.m,
+        shape.n,
+        shape.colptr.clone(),
+        shape.rowval.clone(),
+        nzval,
+    );
+    let p = CscMatrix::zeros((shape.n, shape.n));
+    let cones: Vec<SupportedConeT<f64>> = shape
+        .blocks
+        .iter()
+        .map(|&(k, d)| match k {
+            Kind::Zero => SupportedConeT::ZeroConeT(d),
+            Kind::Nonneg => SupportedConeT::NonnegativeConeT(d),
+            Kind::Soc => SupportedConeT::SecondOrderConeT(d),
+        })
+        .collect();
+    let opts = &shape.settings;
+    let settings = DefaultSettings {
+        verbose: false,
+        max_iter: opts.max_iter,
+        tol_feas: opts.tolerance,
+        tol_gap_abs: opts.tolerance,
+        tol_gap_rel: opts.tolerance,
+        iterative_refinement_enable: opts.iterative_refinement,
+        presolve_enable: false,
+        equilibrate_enable: shape.equilibrate,
+        ..DefaultSettings::default()
+    };
+    DefaultSolver::new(&p, q, &a, b, &cones, settings)
+        .map_err(|e| GraspError::SolverSetup(e.to_string()))
 }
 
 fn read_solution(sol: &clarabel::solver::DefaultSolution<f64>) -> Solution {

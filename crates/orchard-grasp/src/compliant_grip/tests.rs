@@ -36,8 +36,14 @@ fn hertz_constant() -> f64 {
 /// The one-finger spring balance `k_u (s - du) = L K_h (L du)^(3/2)` by bisection: the normal
 /// force of a finger whose contact moves along its normal by `L du`, the object at rest.
 fn spring_balance_force(squeeze: f64, lever: f64, k_u: f64) -> f64 {
+    spring_balance_force_across(squeeze, lever, k_u, 0.0)
+}
+
+/// [`spring_balance_force`] for a contact that opens with a gap (m) to close first:
+/// `k_u (s - du) = L K_h (L du - gap)^(3/2)`.
+fn spring_balance_force_across(squeeze: f64, lever: f64, k_u: f64, gap: f64) -> f64 {
     let k_h = hertz_constant();
-    let h = |du: f64| k_u * (squeeze - du) - lever * k_h * (lever * du).powf(1.5);
+    let h = |du: f64| k_u * (squeeze - du) - lever * k_h * (lever * du - gap).max(0.0).powf(1.5);
     let (mut lo, mut hi) = (0.0, squeeze);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
@@ -433,19 +439,7 @@ fn a_grip_the_direct_solve_misses_is_found_on_the_load_path_and_balances_the_wei
         "{}",
         grip.equilibrium_residual
     );
-    // The spring balance with the gap: k_u (s - du) = L K_h (L du - gap)^(3/2).
-    let k_h = hertz_constant();
-    let h = |du: f64| K_U * (squeeze - du) - LEVER * k_h * (LEVER * du - gap).max(0.0).powf(1.5);
-    let (mut lo, mut hi) = (0.0, squeeze);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if h(mid) > 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let expected = K_U * (squeeze - 0.5 * (lo + hi)) / LEVER;
+    let expected = spring_balance_force_across(squeeze, LEVER, K_U, gap);
     for (i, contact) in grip.contacts.iter().enumerate() {
         assert!(
             (contact.normal_force - expected).abs() < 1e-6 * expected,
