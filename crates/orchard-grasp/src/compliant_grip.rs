@@ -520,10 +520,14 @@ pub fn compliant_grip(
     // The contact forces and residual at `z`; with `want_tangent`, also the contacts' tangent
     // stiffness (block diagonal, one block per contact; an empty matrix otherwise: the line
     // search needs only the residual).
+    // B = [-G^T, J A] (m x n): the contact deformations per unit of the state, so that the
+    // deformation is `B z` and the residual's contact part `B^T lambda`.
+    let mut b = DMatrix::zeros(m, n);
+    b.view_mut((0, 0), (m, 6)).copy_from(&(-g.transpose()));
+    b.view_mut((0, 6), (m, n_act)).copy_from(&ja);
     let eval = |z: &DVector<f64>, stiff: &[Frozen], want_tangent: bool| {
-        let x = z.rows(0, 6);
         let du = z.rows(6, n_act);
-        let mut delta = &ja * du - g.transpose() * x;
+        let mut delta = &b * z;
         for (i, &(off, _, kn)) in layout.contacts.iter().enumerate() {
             delta[off + kn] += delta0[i];
         }
@@ -606,23 +610,22 @@ pub fn compliant_grip(
                 }
             }
         }
-        let gl = &g * &lambda;
-        let mut grad = DVector::zeros(n);
+        // B^T lambda = [-G lambda; (J A)^T lambda]: the object's equilibrium and the joint
+        // torques in one product.
+        let mut grad = b.tr_mul(&lambda);
         for r in 0..6 {
-            grad[r] = -(gl[r] + load.get() * w[r]);
+            grad[r] -= load.get() * w[r];
         }
-        let tau = ja.transpose() * &lambda;
         for a in 0..n_act {
-            grad[6 + a] = tau[a] - ku[a] * (s[a] - du[a]) - ffv[a];
+            grad[6 + a] -= ku[a] * (s[a] - du[a]) + ffv[a];
         }
         (delta, lambda, tangent, grad, sliding_ratio_out)
     };
     let merit = |grad: &DVector<f64>| grad.component_mul(&scale).norm();
-    // B = [-G^T, J A] (m x n): the contact deformations per unit of the state.
-    let mut b = DMatrix::zeros(m, n);
-    b.view_mut((0, 0), (m, 6)).copy_from(&(-g.transpose()));
-    b.view_mut((0, 6), (m, n_act)).copy_from(&ja);
 
+    // T_i B_i of one contact (at most 6 components), reused for every contact and step.
+    let max_len = layout.contacts.iter().map(|c| c.1).max().unwrap_or(0);
+    let mut tb = DMatrix::zeros(max_len, n);
     let mut iterations = 0;
     let mut converged = false;
     let mut settled;
@@ -669,7 +672,9 @@ pub fn compliant_grip(
                     for &(off, len, _) in &layout.contacts {
                         let bi = b.rows(off, len);
                         let ti = tangent.view((off, off), (len, len));
-                        h += bi.transpose() * (ti * bi);
+                        let mut tbi = tb.rows_mut(0, len);
+                        tbi.gemm(1.0, &ti, &bi, 0.0);
+                        h.gemm_tr(1.0, &bi, &tbi, 1.0);
                     }
                     for a in 0..n_act {
                         h[(6 + a, 6 + a)] += ku[a];
