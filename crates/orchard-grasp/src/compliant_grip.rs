@@ -68,6 +68,12 @@ use crate::{GraspError, GraspMatrix};
 pub struct CompliantGripOptions {
     /// Most Newton iterations per outer iteration.
     pub max_newton_iterations: usize,
+    /// A solve stops as stalled when its residual has not halved over this many Newton
+    /// iterations (default 60; 0: never, only `max_newton_iterations` stops it). An object that
+    /// is not restrained in some direction can crawl along the regularised friction law for
+    /// hundreds of iterations before the cap; in the Table 2 plans 2 of about 2,030 solves
+    /// converged after such a stall, and the rule halves a plan's time.
+    pub stall_window: usize,
     /// Most re-evaluations of the non-normal contact stiffnesses.
     pub max_outer_iterations: usize,
     /// Converged when the force residual `||G lambda + w||` (N) and the actuator residual
@@ -102,6 +108,7 @@ impl Default for CompliantGripOptions {
     fn default() -> Self {
         CompliantGripOptions {
             max_newton_iterations: 200,
+            stall_window: 60,
             max_outer_iterations: 60,
             tolerance: 1e-12,
             stiffness_tolerance: 1e-9,
@@ -653,7 +660,9 @@ pub fn compliant_grip(
             for outer in 0..options.max_outer_iterations {
                 let mut mu = 0.0_f64;
                 converged = false;
-                for _ in 0..options.max_newton_iterations {
+                // The merit at each Newton iteration of this solve, for the stall test.
+                let mut history: Vec<f64> = Vec::new();
+                for k in 0..options.max_newton_iterations {
                     let (_, lambda, tangent, grad, _) = eval(&z, &stiff, true);
                     let sum_fn: f64 = layout
                         .contacts
@@ -666,6 +675,18 @@ pub fn compliant_grip(
                         converged = true;
                         break;
                     }
+                    // A solve that has not halved its residual over the last `stall_window`
+                    // iterations is not converging (an unrestrained direction crawls along the
+                    // regularised friction law instead of failing at once).
+                    let window = options.stall_window;
+                    if window > 0 && k >= window && phi > 0.5 * history[k - window] {
+                        last_reason = format!(
+                            "stalled (residual {phi:.3e}, not halved in the last {window} Newton \
+                             iterations); the loaded contacts may not restrain the object"
+                        );
+                        break;
+                    }
+                    history.push(phi);
                     iterations += 1;
                     // H = B^T K_t B, contact by contact (K_t is block diagonal).
                     let mut h = DMatrix::zeros(n, n);

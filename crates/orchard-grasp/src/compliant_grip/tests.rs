@@ -452,3 +452,42 @@ fn a_grip_the_direct_solve_misses_is_found_on_the_load_path_and_balances_the_wei
         assert!((f.y - 0.5 * mass * 9.81).abs() < 1e-9, "{f:?}");
     }
 }
+
+/// The stall rule stops only solves that do not converge: every grip of these tests that
+/// converges (weights from none to beyond what friction holds, extra moments about the pinch
+/// axis) is the same, bit for bit, with the rule and without it.
+#[test]
+fn the_stall_rule_leaves_every_converged_grip_unchanged() {
+    let dirs = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(-1.0, 0.0, 0.0)];
+    let f_n = spring_balance_force(0.05, LEVER, K_U);
+    let mu = 0.3;
+    let mut converged = 0;
+    for load in [0.0, 0.5, 0.9, 1.1, 3.0] {
+        for moment in [0.0, 1e-4, 3e-4, 1e-3] {
+            let mass = (load * 2.0 * mu * f_n / 9.81).max(1e-3);
+            let p = problem(&dirs, &[LEVER; 2], mu, mass, Vector3::new(0.0, 0.0, -9.81));
+            let mut cmd = command(2, 0.05);
+            cmd.extra_wrench = [0.0, 0.0, 0.0, moment, 0.0, 0.0];
+            let with = compliant_grip(&p, &cmd, &sliding()).unwrap();
+            let without = compliant_grip(
+                &p,
+                &cmd,
+                &CompliantGripOptions {
+                    stall_window: 0,
+                    ..sliding()
+                },
+            )
+            .unwrap();
+            assert_eq!(
+                with.status.holds(),
+                without.status.holds(),
+                "{load} {moment}"
+            );
+            if without.status.holds() {
+                converged += 1;
+                assert_eq!(with, without, "{load} {moment}");
+            }
+        }
+    }
+    assert!(converged >= 5, "{converged}");
+}
