@@ -6,9 +6,14 @@
 //! +-`rotation_rad`), every friction coefficient (times a factor uniform in
 //! `1 +- friction`) and the mass (times `1 +- mass`). The hand then closes again from the
 //! gesture's preshape on the perturbed placement (`orchard_planning::plan::close_at`, no
-//! search), the analysis gives the actuator torques that hold the weight (the held grip of
-//! `orchard_grasp::analysis`, the controller's feed-forward), the hand squeezes
-//! ([`crate::stability::HeldGrasp`]) and is tested: success is static and dynamic stability. A failure says why (the closing, the contacts, the hold or the move).
+//! search; a draw that puts the object into the open hand is first pushed out of it, since a
+//! placement cannot overlap the hand), the analysis gives the actuator torques that hold the
+//! weight (the held grip of `orchard_grasp::analysis`, the controller's feed-forward), the hand
+//! squeezes ([`crate::stability::HeldGrasp`]) and is tested: success is static and dynamic
+//! stability (section 5.1), judged on the contacts the hand made. An expected contact the
+//! closing missed is not a failure by itself: it is noted with the trial
+//! ([`PlacementNotes`]) and named in its failure reason when the trial fails. A failure says
+//! why (the closing, the contacts, the hold or the move).
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use orchard_control::ControlParams;
@@ -138,11 +143,23 @@ impl Perturbation {
     }
 }
 
+/// What the perturbed placement did to the grasp before it was tested.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct PlacementNotes {
+    /// How far the object was pushed out of the open hand, m (0: the draw was clear of it).
+    pub cleared_m: f64,
+    /// The gesture's expected contacts the closing did not make (`None`: all made). Not a
+    /// failure by itself: success is static and dynamic stability (section 5.1).
+    pub missing_contacts: Option<String>,
+}
+
 /// One trial.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Trial {
     pub index: usize,
     pub perturbation: Perturbation,
+    /// `None` when the hand did not close on the object.
+    pub placement: Option<PlacementNotes>,
     pub success: bool,
     /// Why not, when it failed.
     pub reason: Option<String>,
@@ -174,13 +191,15 @@ pub struct TrialSetup<'a> {
     pub control: &'a ControlParams,
 }
 
-/// Closes the hand on the perturbed placement and squeezes: the held grasp, or why not.
+/// Closes the hand on the perturbed placement and squeezes: the held grasp and what the
+/// placement did (`orchard_planning::plan::close_at`: an object placed into the open hand is
+/// pushed out of it first; a missing expected contact is noted, not a failure), or why not.
 pub fn held_grasp(
     setup: &TrialSetup<'_>,
     p: &Perturbation,
     squeeze: &SqueezeOptions,
     seed: u64,
-) -> Result<Result<HeldGrasp, String>, ExperimentError> {
+) -> Result<Result<(HeldGrasp, PlacementNotes), String>, ExperimentError> {
     let mass = setup
         .object
         .mass()
@@ -202,6 +221,10 @@ pub fn held_grasp(
     if let Some(f) = closed.failure {
         return Ok(Err(f.to_string()));
     }
+    let notes = PlacementNotes {
+        cleared_m: closed.cleared_m,
+        missing_contacts: closed.formation.as_ref().map(|f| f.to_string()),
+    };
     let problem = closed.problem.expect("built when there is no failure");
     let all: Vec<usize> = (0..problem.contacts().len()).collect();
     let problem = subset_problem(&problem, &all, p.friction_scale)?;
@@ -216,8 +239,13 @@ pub fn held_grasp(
         },
     )?;
     let Some(feedforward) = orchard_planning::squeeze::expected_actuator_torques(&analysis) else {
+        let missing = notes
+            .missing_contacts
+            .as_ref()
+            .map(|m| format!("; closing: {m}"))
+            .unwrap_or_default();
         return Ok(Err(format!(
-            "the analysis finds no contact forces that hold the weight ({})",
+            "the analysis finds no contact forces that hold the weight ({}){missing}",
             analysis
                 .force_optimization
                 .as_ref()
@@ -236,7 +264,7 @@ pub fn held_grasp(
         setup.target.gravity_h,
         squeeze,
     )?;
-    Ok(Ok(held))
+    Ok(Ok((held, notes)))
 }
 
 /// Runs trial `index` (module docs).
@@ -247,12 +275,13 @@ pub fn run_trial(
 ) -> Result<Trial, ExperimentError> {
     let p = Perturbation::draw(options.seed, index, &options.perturbations);
     let seed = options.seed.wrapping_mul(1000).wrapping_add(index as u64);
-    let held = match held_grasp(setup, &p, &options.squeeze, seed)? {
+    let (held, placement) = match held_grasp(setup, &p, &options.squeeze, seed)? {
         Ok(h) => h,
         Err(reason) => {
             return Ok(Trial {
                 index,
                 perturbation: p,
+                placement: None,
                 success: false,
                 reason: Some(format!("no grasp: {reason}")),
                 static_hold: None,
@@ -275,9 +304,13 @@ pub fn run_trial(
     if !dynamic.stable {
         reasons.push(format!("dynamic: {}", dynamic.failures.join("; ")));
     }
+    if let (false, Some(missing)) = (reasons.is_empty(), &placement.missing_contacts) {
+        reasons.push(format!("closing: {missing}"));
+    }
     Ok(Trial {
         index,
         perturbation: p,
+        placement: Some(placement),
         success: reasons.is_empty(),
         reason: (!reasons.is_empty()).then(|| reasons.join("; ")),
         static_hold: Some(hold),

@@ -58,6 +58,7 @@ fn fixture() -> &'static Fixture {
             held_grasp(&setup, &Perturbation::NONE, &SqueezeOptions::default(), 0)
                 .unwrap()
                 .expect("the planned placement closes")
+                .0
         };
         Fixture {
             model,

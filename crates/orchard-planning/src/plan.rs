@@ -34,7 +34,10 @@
 //!    keeps the analysis' held grip instead (the lightest grip through the grasp stiffness,
 //!    [`JointStiffness`]).
 //! 6. **Score** ([`PlanObjective`]): by default the least cone margin (N) of the held grip
-//!    through the six cases, ties broken by epsilon_L1. A failing candidate ranks below any
+//!    through the six cases, ties broken by epsilon_L1 (margins closer than 1e-9 N tie: a pad
+//!    that the squeeze slides onto its friction limit leaves a margin of round-off size, and
+//!    round-off does not choose; a stable candidate's epsilon_L1 is computed for the tie, the
+//!    light analysis below leaving the quality out). A failing candidate ranks below any
 //!    stable one, and failures rank among themselves by how far they got (the order above).
 //!
 //! Candidates are scored with a light analysis (force closure, the forces under the weight and
@@ -413,12 +416,19 @@ struct Held {
     cases: Vec<CompliantGrip>,
 }
 
+/// Scores (N for the dynamic margin, dimensionless for epsilon) closer than this are equal:
+/// a held grip whose pads slide onto their friction limit has a least cone margin of round-off
+/// size (1e-15 to 1e-11 N), and round-off is not a reason to prefer one placement; the tie
+/// decides instead.
+const SCORE_RESOLUTION: f64 = 1e-9;
+
 fn better(a: &Evaluation, b: &Evaluation) -> bool {
     let (ra, rb) = (a.status.rank(), b.status.rank());
     if ra != rb {
         return ra > rb;
     }
-    if a.score != b.score {
+    // (-inf against -inf gives NaN: equal.)
+    if (a.score - b.score).abs() > SCORE_RESOLUTION {
         return a.score > b.score;
     }
     a.tie > b.tie
@@ -687,9 +697,16 @@ fn place(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>) -> Isometry3<f64>
 /// re-close for their perturbed trials.
 #[derive(Clone, Debug)]
 pub struct ClosedGrasp {
-    /// `None` when the hand closed and touches as the gesture expects; otherwise why not
-    /// (unreachable, collision, insufficient contact, contacts that cannot be analysed).
+    /// `None` when the hand closed on the object and its contacts could be analysed; otherwise
+    /// why not (unreachable, collision, contacts that cannot be analysed).
     pub failure: Option<PlanStatus>,
+    /// The gesture's expected contacts that the closing did not make (the `insufficient_contact`
+    /// a plan would report); the problem is built from the contacts there are, because whether
+    /// they hold the object is for the stability tests to say.
+    pub formation: Option<PlanStatus>,
+    /// How far the placement was moved out of the open hand first (m; 0 when the object was
+    /// clear of the preshape).
+    pub cleared_m: f64,
     /// Object frame O in H (moved onto the palm for a gesture with palm contact).
     pub hand_from_object: Isometry3<f64>,
     pub closing: Closing,
@@ -704,7 +721,12 @@ pub struct ClosedGrasp {
 
 /// Closes `target`'s gesture on `object` placed at `hand_from_object` (O in H) and builds the
 /// grasp problem of the contacts, as one candidate of [`plan_grasp`] (same checks, same
-/// contact models) but without judging the mechanics. Errors: bad input, as [`plan_grasp`].
+/// contact models) but without judging the mechanics, and with two differences that follow
+/// from a real placement: an object placed into the open hand is first pushed out of it (a
+/// placement cannot overlap the hand: along the normal of the deepest penetrating link at the
+/// preshape until it is within half the touch band of it, [`ClosedGrasp::cleared_m`]), and a
+/// missing expected contact is reported ([`ClosedGrasp::formation`]) instead of stopping the
+/// analysis. Errors: bad input, as [`plan_grasp`].
 pub fn close_at(
     model: &HandModel,
     geometry: &GeometryModel,
@@ -714,9 +736,13 @@ pub fn close_at(
     hand_from_object: &Isometry3<f64>,
 ) -> Result<ClosedGrasp, PlanningError> {
     let ctx = context(model, geometry, target, object, options)?;
-    Ok(match close_and_build(&ctx, hand_from_object) {
+    let cleared = clear_of_preshape(&ctx, hand_from_object);
+    let cleared_m = (cleared.translation.vector - hand_from_object.translation.vector).norm();
+    Ok(match close_and_build(&ctx, &cleared, false) {
         Ok(b) => ClosedGrasp {
             failure: None,
+            formation: b.formation,
+            cleared_m,
             hand_from_object: b.hand_from_object,
             contact_names: b.contacts.iter().map(|t| contact_name(model, t)).collect(),
             contact_gaps: b.contacts.iter().map(|t| t.gap).collect(),
@@ -725,6 +751,8 @@ pub fn close_at(
         },
         Err(e) => ClosedGrasp {
             failure: Some(e.status),
+            formation: None,
+            cleared_m,
             hand_from_object: e.hand_from_object,
             contact_names: e.contacts.iter().map(|t| contact_name(model, t)).collect(),
             contact_gaps: e.contacts.iter().map(|t| t.gap).collect(),
@@ -763,12 +791,40 @@ fn onto(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, objects: &[usize])
     }
 }
 
+/// The placement pushed out of the hand at its preshape: while a geometry object penetrates
+/// the object, the placement moves along that object's normal until it is within half the
+/// touch band of it (the deepest first; at most 8 moves, then as it is: the closing reports a
+/// placement it cannot clear as unreachable).
+fn clear_of_preshape(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>) -> Isometry3<f64> {
+    let all: Vec<usize> = (0..ctx.geometry.objects().len()).collect();
+    let mut pose = *hand_from_object;
+    for _ in 0..8 {
+        let mut oracle = GeometryOracle::new(ctx.geometry, &ctx.object_geometry, pose);
+        ProximityOracle::update(&mut oracle, &ctx.preshape_hand_from_link);
+        let deepest = all
+            .iter()
+            .map(|&i| oracle.proximity(i))
+            .filter(|p| p.distance().is_finite())
+            .min_by(|a, b| a.distance().total_cmp(&b.distance()));
+        match deepest {
+            Some(p) if p.distance() < 0.0 => {
+                let shift = p.normal_h() * (p.distance() - 0.5 * ctx.options.touch_band);
+                pose.translation.vector -= shift;
+            }
+            _ => break,
+        }
+    }
+    pose
+}
+
 /// A hand closed on the object with its grasp problem, before the mechanics are judged.
 struct Built {
     hand_from_object: Isometry3<f64>,
     closing: Closing,
     contacts: Vec<TouchContact>,
     problem: GraspProblem,
+    /// The expected contacts that the closing did not make, when they were not required.
+    formation: Option<PlanStatus>,
 }
 
 fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) -> Evaluation {
@@ -777,7 +833,8 @@ fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) ->
         closing,
         contacts,
         problem,
-    } = match close_and_build(ctx, hand_from_object) {
+        ..
+    } = match close_and_build(ctx, hand_from_object, true) {
         Ok(b) => b,
         Err(failed) => return *failed,
     };
@@ -823,9 +880,14 @@ fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) ->
 
 /// Closes the hand at the placement and builds the grasp problem, or the failed evaluation
 /// that says why not (unreachable, collision, insufficient contact).
+///
+/// With `formation_required` false, an involved finger touching with none of its expected
+/// segments (or a palm that does not touch) does not stop it: the problem is built from the
+/// contacts there are and [`Built::formation`] says what is missing.
 fn close_and_build(
     ctx: &Context<'_>,
     hand_from_object: &Isometry3<f64>,
+    formation_required: bool,
 ) -> Result<Built, Box<Evaluation>> {
     let placed = place(ctx, hand_from_object);
     let hand_from_object = &placed;
@@ -905,8 +967,11 @@ fn close_and_build(
         return fail(PlanStatus::Collision { reason }, closing, contacts);
     }
     // Expected segments.
-    if let Some(status) = segment_check(ctx, &contacts) {
-        return fail(status, closing, contacts);
+    let formation = segment_check(ctx, &contacts);
+    if formation_required {
+        if let Some(status) = formation {
+            return fail(status, closing, contacts);
+        }
     }
     // Mechanics.
     let problem = match build_problem(ctx, &kin, hand_from_object, &contacts) {
@@ -926,6 +991,7 @@ fn close_and_build(
         closing,
         contacts,
         problem,
+        formation: if formation_required { None } else { formation },
     })
 }
 
@@ -1123,12 +1189,36 @@ fn judge(
     };
     // A failure keeps its least margin as its score (`-inf` where none was reached), so that
     // failures of the lightest grip rank by how near they came to holding.
+    // The light analysis leaves the quality out; a stable candidate gets its epsilon_L1 here,
+    // because the objective needs it (the tie of the dynamic margin, or the score itself).
+    let eps = match (status.is_stable(), a.epsilon_l1) {
+        (true, None) => candidate_epsilon(problem),
+        _ => eps,
+    };
     let (score, tie) = match (status.is_stable(), ctx.options.objective) {
         (false, _) => (least, eps),
         (true, PlanObjective::DynamicMargin) => (least, eps),
         (true, PlanObjective::Epsilon) => (eps, least),
     };
     (status, score, tie, held)
+}
+
+/// epsilon_L1 of a candidate's contacts (the analysis' torque length scale; no L-infinity
+/// epsilon, no volume), 0 when the hull cannot give it.
+fn candidate_epsilon(problem: &GraspProblem) -> f64 {
+    let object = problem.object();
+    orchard_grasp::quality::grasp_quality(
+        problem.contacts(),
+        object.center_of_mass(),
+        &orchard_grasp::quality::QualityOptions {
+            length_scale: object.length_scale(),
+            compute_linf: false,
+            compute_volume: false,
+            ..Default::default()
+        },
+    )
+    .ok()
+    .map_or(0.0, |q| q.epsilon_l1.max(0.0))
 }
 
 /// The servos' squeeze of the candidate: the command, and its grip alone, under the weight and
@@ -1512,5 +1602,85 @@ fn report(ctx: &Context<'_>, e: Evaluation, evaluations: usize, start: Instant) 
         evaluations,
         elapsed_s: start.elapsed().as_secs_f64(),
         analysis: e.analysis,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gesture::GestureLibrary;
+    use crate::gesture_plan::plan_target;
+    use orchard_model::builtin::orchard_hand;
+    use orchard_object::builtin_object;
+
+    fn stable(score: f64, tie: f64) -> Evaluation {
+        let model = orchard_hand();
+        Evaluation {
+            status: PlanStatus::Stable,
+            score,
+            tie,
+            hand_from_object: Isometry3::identity(),
+            closing: Closing::empty(&model, "test"),
+            contacts: Vec::new(),
+            analysis: None,
+            held: None,
+        }
+    }
+
+    #[test]
+    fn scores_that_differ_by_round_off_tie_and_the_larger_epsilon_wins() {
+        // Least cone margins of pads sliding on their friction limit: 1e-15 N apart.
+        let (a, b) = (stable(1e-15, 0.03), stable(5e-15, 0.05));
+        assert!(better(&b, &a) && !better(&a, &b));
+        let (a, b) = (stable(5e-15, 0.05), stable(1e-15, 0.03));
+        assert!(better(&a, &b) && !better(&b, &a));
+        // A real difference in the score decides, whatever the tie.
+        let (a, b) = (stable(0.02, 0.01), stable(0.01, 0.09));
+        assert!(better(&a, &b) && !better(&b, &a));
+        // Failures with no score rank by their tie.
+        let mut f = stable(f64::NEG_INFINITY, 0.02);
+        f.status = PlanStatus::NotForceClosure { reason: "x".into() };
+        let mut g = stable(f64::NEG_INFINITY, 0.01);
+        g.status = f.status.clone();
+        assert!(better(&f, &g) && !better(&g, &f));
+    }
+
+    /// The tie of a stable candidate (its light analysis has no quality) is the epsilon_L1 of
+    /// the full analysis, which takes it from the whole hull with the volume and the
+    /// L-infinity epsilon (another path of the hull code).
+    #[test]
+    fn a_candidates_epsilon_is_the_full_analysis_epsilon() {
+        let model = orchard_hand();
+        let geometry = GeometryModel::from_hand(&model).unwrap();
+        let lib = GestureLibrary::builtin();
+        for (gesture, object) in [
+            ("two_finger_pinch", "cherry_tomato_26"),
+            ("three_finger_grasp", "large_citrus_61"),
+        ] {
+            let object = builtin_object(object).unwrap();
+            let resolved = lib.gesture(gesture).unwrap().validate_for(&model).unwrap();
+            let target = plan_target(&resolved, &object).unwrap();
+            let options = PlanOptions::default();
+            let plan = plan_grasp(&model, &geometry, &target, &object, &options).unwrap();
+            assert!(plan.status.is_stable(), "{gesture}: {}", plan.status);
+            let closed = close_at(
+                &model,
+                &geometry,
+                &target,
+                &object,
+                &options,
+                &plan.hand_from_object(),
+            )
+            .unwrap();
+            let problem = closed.problem.unwrap();
+            let full = analyze_grasp(&problem, &options.analysis).unwrap();
+            let eps = full.epsilon_l1.expect("computed");
+            assert!(eps > 0.0, "{gesture}: {eps}");
+            let fast = candidate_epsilon(&problem);
+            assert!(
+                (fast - eps).abs() <= 1e-9 * eps.max(1.0),
+                "{gesture}: {fast} against {eps}"
+            );
+        }
     }
 }

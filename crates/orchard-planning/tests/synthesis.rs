@@ -343,3 +343,144 @@ fn the_palm_grasp_holds_with_the_servo_squeeze_and_slips_with_the_lightest_grip(
         lightest.status
     );
 }
+
+/// The preshape's least signed distance to the object at `pose` (closed forms of the geometry
+/// crate, recomputed here).
+fn preshape_clearance(
+    target: &orchard_planning::plan::PlanTarget,
+    object: &orchard_object::Object,
+    pose: &nalgebra::Isometry3<f64>,
+) -> f64 {
+    let model = orchard_hand();
+    let geometry = GeometryModel::from_hand(&model).unwrap();
+    let mut kin = KinematicsData::new(&model);
+    forward_kinematics(
+        &model,
+        &mut kin,
+        &model.joints_from_actuators(&target.preshape),
+    );
+    let mut data = GeometryData::new(&geometry);
+    data.update(&geometry, &kin.hand_from_link);
+    (0..geometry.len())
+        .map(|i| object_proximity(&geometry, &data, i, object.shape().unwrap(), pose).distance())
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// A trial's placement cannot overlap the open hand: `close_at` pushes an object drawn into
+/// the preshape out of it before closing (it would otherwise be `unreachable`), and the moved
+/// placement is clear of every link at the preshape (recomputed from scratch).
+#[test]
+fn an_object_placed_into_the_open_hand_is_pushed_out_before_the_hand_closes() {
+    use orchard_planning::gesture_plan::plan_target;
+    use orchard_planning::plan::close_at;
+    let model = orchard_hand();
+    let geometry = GeometryModel::from_hand(&model).unwrap();
+    let lib = GestureLibrary::builtin();
+    let object = builtin_object("cherry_tomato_26").unwrap();
+    let gesture = lib
+        .gesture("two_finger_pinch")
+        .unwrap()
+        .validate_for(&model)
+        .unwrap();
+    let target = plan_target(&gesture, &object).unwrap();
+    let options = PlanOptions::default();
+    let p = plan("two_finger_pinch", "cherry_tomato_26");
+    assert!(p.status.is_stable(), "{}", p.status);
+    // Move the fruit along an axis of H until the preshape penetrates it by 2 mm or more.
+    let mut moved = None;
+    'search: for shift in [0.005, 0.01, 0.015, 0.02, 0.03] {
+        for axis in 0..3 {
+            for sign in [1.0, -1.0] {
+                let mut pose = p.hand_from_object();
+                pose.translation.vector[axis] += sign * shift;
+                if preshape_clearance(&target, &object, &pose) < -0.002 {
+                    moved = Some(pose);
+                    break 'search;
+                }
+            }
+        }
+    }
+    let pose = moved.expect("a shift that puts the fruit into the open hand");
+    let closed = close_at(&model, &geometry, &target, &object, &options, &pose).unwrap();
+    assert!(closed.cleared_m > 0.002, "cleared {} m", closed.cleared_m);
+    assert!(
+        !matches!(closed.failure, Some(PlanStatus::Unreachable { .. })),
+        "{:?}",
+        closed.failure
+    );
+    let clearance = preshape_clearance(&target, &object, &closed.hand_from_object);
+    assert!(
+        clearance >= -1e-6,
+        "still {clearance} m inside the open hand"
+    );
+    // A placement clear of the hand is not moved.
+    let closed = close_at(
+        &model,
+        &geometry,
+        &target,
+        &object,
+        &options,
+        &p.hand_from_object(),
+    )
+    .unwrap();
+    assert_eq!(closed.cleared_m, 0.0);
+    assert!(closed.failure.is_none() && closed.formation.is_none());
+}
+
+/// A trial whose closing misses an expected contact is still analysed: `close_at` builds the
+/// problem from the contacts there are and reports the missing ones as `formation` (the
+/// plan's `insufficient_contact`), so that the stability tests decide whether they hold.
+#[test]
+fn a_closing_that_misses_an_expected_contact_still_gives_the_problem_of_the_contacts_it_made() {
+    use orchard_planning::gesture_plan::plan_target;
+    use orchard_planning::plan::close_at;
+    let model = orchard_hand();
+    let geometry = GeometryModel::from_hand(&model).unwrap();
+    let lib = GestureLibrary::builtin();
+    let object = builtin_object("large_citrus_61").unwrap();
+    let gesture = lib
+        .gesture("four_finger_pinch")
+        .unwrap()
+        .validate_for(&model)
+        .unwrap();
+    let target = plan_target(&gesture, &object).unwrap();
+    let options = PlanOptions::default();
+    let p = plan("four_finger_pinch", "large_citrus_61");
+    assert!(p.status.is_stable(), "{}", p.status);
+    // The ring pad touches the edge of the fruit: a shift of 2 mm away from it (+x_H, toward
+    // the index side, or along -z_H) loses it for some direction; find one.
+    let mut found = None;
+    for axis in 0..3 {
+        for sign in [1.0, -1.0] {
+            let mut pose = p.hand_from_object();
+            pose.translation.vector[axis] += sign * 0.002;
+            let c = close_at(&model, &geometry, &target, &object, &options, &pose).unwrap();
+            if c.formation.is_some() && c.failure.is_none() {
+                found = Some(c);
+            }
+        }
+    }
+    let closed = found.expect("a 2 mm shift that loses an expected contact");
+    let missing = closed.formation.as_ref().unwrap();
+    assert!(
+        matches!(missing, PlanStatus::InsufficientContact { .. }),
+        "{missing}"
+    );
+    let problem = closed
+        .problem
+        .as_ref()
+        .expect("the problem of the contacts made");
+    assert_eq!(problem.contacts().len(), closed.contact_names.len());
+    assert!(!problem.contacts().is_empty());
+    // The plan judges the same placement `insufficient_contact` and stops there.
+    let evaluator = orchard_planning::plan::CandidateEvaluator::new(
+        &model, &geometry, &target, &object, &options,
+    )
+    .unwrap();
+    let judged = evaluator.evaluate(&closed.hand_from_object);
+    assert!(
+        matches!(judged.status, PlanStatus::InsufficientContact { .. }),
+        "{}",
+        judged.status
+    );
+}
