@@ -8,7 +8,7 @@ use orchard_model::builtin::orchard_hand;
 use orchard_object::builtin_object;
 use orchard_planning::gesture::GestureLibrary;
 use orchard_planning::gesture_plan::{plan_gesture, plan_table2};
-use orchard_planning::plan::{GraspPlan, JointStiffness, PlanOptions, PlanStatus};
+use orchard_planning::plan::{close_at, GraspPlan, JointStiffness, PlanOptions, PlanStatus};
 
 fn plan(gesture: &str, object: &str) -> GraspPlan {
     let model = orchard_hand();
@@ -344,6 +344,28 @@ fn the_palm_grasp_holds_with_the_servo_squeeze_and_slips_with_the_lightest_grip(
     );
 }
 
+/// The hand, its geometry, the gesture's target for the object and the object, for `close_at`.
+fn closing_setup(
+    gesture: &str,
+    object: &str,
+) -> (
+    orchard_model::HandModel,
+    GeometryModel,
+    orchard_planning::plan::PlanTarget,
+    orchard_object::Object,
+) {
+    let model = orchard_hand();
+    let geometry = GeometryModel::from_hand(&model).unwrap();
+    let object = builtin_object(object).unwrap();
+    let gesture = GestureLibrary::builtin()
+        .gesture(gesture)
+        .unwrap()
+        .validate_for(&model)
+        .unwrap();
+    let target = orchard_planning::gesture_plan::plan_target(&gesture, &object).unwrap();
+    (model, geometry, target, object)
+}
+
 /// The preshape's least signed distance to the object at `pose` (closed forms of the geometry
 /// crate, recomputed here).
 fn preshape_clearance(
@@ -371,18 +393,7 @@ fn preshape_clearance(
 /// placement is clear of every link at the preshape (recomputed from scratch).
 #[test]
 fn an_object_placed_into_the_open_hand_is_pushed_out_before_the_hand_closes() {
-    use orchard_planning::gesture_plan::plan_target;
-    use orchard_planning::plan::close_at;
-    let model = orchard_hand();
-    let geometry = GeometryModel::from_hand(&model).unwrap();
-    let lib = GestureLibrary::builtin();
-    let object = builtin_object("cherry_tomato_26").unwrap();
-    let gesture = lib
-        .gesture("two_finger_pinch")
-        .unwrap()
-        .validate_for(&model)
-        .unwrap();
-    let target = plan_target(&gesture, &object).unwrap();
+    let (model, geometry, target, object) = closing_setup("two_finger_pinch", "cherry_tomato_26");
     let options = PlanOptions::default();
     let p = plan("two_finger_pinch", "cherry_tomato_26");
     assert!(p.status.is_stable(), "{}", p.status);
@@ -432,18 +443,7 @@ fn an_object_placed_into_the_open_hand_is_pushed_out_before_the_hand_closes() {
 /// plan's `insufficient_contact`), so that the stability tests decide whether they hold.
 #[test]
 fn a_closing_that_misses_an_expected_contact_still_gives_the_problem_of_the_contacts_it_made() {
-    use orchard_planning::gesture_plan::plan_target;
-    use orchard_planning::plan::close_at;
-    let model = orchard_hand();
-    let geometry = GeometryModel::from_hand(&model).unwrap();
-    let lib = GestureLibrary::builtin();
-    let object = builtin_object("large_citrus_61").unwrap();
-    let gesture = lib
-        .gesture("four_finger_pinch")
-        .unwrap()
-        .validate_for(&model)
-        .unwrap();
-    let target = plan_target(&gesture, &object).unwrap();
+    let (model, geometry, target, object) = closing_setup("four_finger_pinch", "large_citrus_61");
     let options = PlanOptions::default();
     let p = plan("four_finger_pinch", "large_citrus_61");
     assert!(p.status.is_stable(), "{}", p.status);
