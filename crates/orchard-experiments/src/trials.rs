@@ -144,7 +144,7 @@ impl Perturbation {
 }
 
 /// What the perturbed placement did to the grasp before it was tested.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PlacementNotes {
     /// How far the object was pushed out of the open hand, m (0: the draw was clear of it).
     pub cleared_m: f64,
@@ -304,7 +304,12 @@ pub fn run_trial(
     if !dynamic.stable {
         reasons.push(format!("dynamic: {}", dynamic.failures.join("; ")));
     }
-    if let (false, Some(missing)) = (reasons.is_empty(), &placement.missing_contacts) {
+    // A missing contact explains a failure; it is not one by itself.
+    if let Some(missing) = placement
+        .missing_contacts
+        .as_ref()
+        .filter(|_| !reasons.is_empty())
+    {
         reasons.push(format!("closing: {missing}"));
     }
     Ok(Trial {

@@ -55,7 +55,7 @@ use std::time::Instant;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3, Vector6};
 use orchard_contact::hertz::{patch_model_from_hertz, HertzBody, HertzPair, Surface};
 use orchard_contact::{BruiseCheck, Contact, ContactFrame, HertzPatch, MaterialLibrary};
-use orchard_geometry::{self_collisions, GeometryModel, ObjectGeometry, Segment};
+use orchard_geometry::{self_collisions, GeometryModel, ObjectGeometry, Proximity, Segment};
 use orchard_grasp::analysis::{
     analyze_grasp, AnalysisOptions, AnalysisParts, ContactLimits, GraspAnalysis,
 };
@@ -771,24 +771,40 @@ impl GraspPlan {
     }
 }
 
+/// The nearest of `objects` to the object placed at `hand_from_object`, the hand at its
+/// preshape (`None`: none at a finite distance).
+fn nearest_at_preshape(
+    ctx: &Context<'_>,
+    hand_from_object: &Isometry3<f64>,
+    objects: &[usize],
+) -> Option<Proximity> {
+    let mut oracle = GeometryOracle::new(ctx.geometry, &ctx.object_geometry, *hand_from_object);
+    ProximityOracle::update(&mut oracle, &ctx.preshape_hand_from_link);
+    objects
+        .iter()
+        .map(|&i| oracle.proximity(i))
+        .filter(|p| p.distance().is_finite())
+        .min_by(|a, b| a.distance().total_cmp(&b.distance()))
+}
+
+/// The placement moved along the normal of `p` until the object is within half the touch band
+/// of that hand object (toward it across a gap, away from it out of a penetration).
+fn moved_to_touch(
+    ctx: &Context<'_>,
+    hand_from_object: &Isometry3<f64>,
+    p: &Proximity,
+) -> Isometry3<f64> {
+    let mut moved = *hand_from_object;
+    moved.translation.vector -= p.normal_h() * (p.distance() - 0.5 * ctx.options.touch_band);
+    moved
+}
+
 /// The placement moved along the normal of the nearest of `objects` (hand geometry at the
 /// preshape) until the object is within half the touch band of it.
 fn onto(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, objects: &[usize]) -> Isometry3<f64> {
-    let mut oracle = GeometryOracle::new(ctx.geometry, &ctx.object_geometry, *hand_from_object);
-    ProximityOracle::update(&mut oracle, &ctx.preshape_hand_from_link);
-    let nearest = objects
-        .iter()
-        .map(|&i| oracle.proximity(i))
-        .min_by(|a, b| a.distance().total_cmp(&b.distance()));
-    match nearest {
-        Some(p) if p.distance().is_finite() => {
-            let shift = p.normal_h() * (p.distance() - 0.5 * ctx.options.touch_band);
-            let mut moved = *hand_from_object;
-            moved.translation.vector -= shift;
-            moved
-        }
-        _ => *hand_from_object,
-    }
+    nearest_at_preshape(ctx, hand_from_object, objects).map_or(*hand_from_object, |p| {
+        moved_to_touch(ctx, hand_from_object, &p)
+    })
 }
 
 /// The placement pushed out of the hand at its preshape: while a geometry object penetrates
@@ -799,18 +815,8 @@ fn clear_of_preshape(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>) -> Is
     let all: Vec<usize> = (0..ctx.geometry.objects().len()).collect();
     let mut pose = *hand_from_object;
     for _ in 0..8 {
-        let mut oracle = GeometryOracle::new(ctx.geometry, &ctx.object_geometry, pose);
-        ProximityOracle::update(&mut oracle, &ctx.preshape_hand_from_link);
-        let deepest = all
-            .iter()
-            .map(|&i| oracle.proximity(i))
-            .filter(|p| p.distance().is_finite())
-            .min_by(|a, b| a.distance().total_cmp(&b.distance()));
-        match deepest {
-            Some(p) if p.distance() < 0.0 => {
-                let shift = p.normal_h() * (p.distance() - 0.5 * ctx.options.touch_band);
-                pose.translation.vector -= shift;
-            }
+        match nearest_at_preshape(ctx, &pose, &all) {
+            Some(p) if p.distance() < 0.0 => pose = moved_to_touch(ctx, &pose, &p),
             _ => break,
         }
     }
@@ -823,7 +829,8 @@ struct Built {
     closing: Closing,
     contacts: Vec<TouchContact>,
     problem: GraspProblem,
-    /// The expected contacts that the closing did not make, when they were not required.
+    /// The expected contacts that the closing did not make (only when they were not required:
+    /// otherwise their absence is the failure).
     formation: Option<PlanStatus>,
 }
 
@@ -991,7 +998,7 @@ fn close_and_build(
         closing,
         contacts,
         problem,
-        formation: if formation_required { None } else { formation },
+        formation,
     })
 }
 
