@@ -110,9 +110,12 @@ fn a_60_s_hold_judges_the_loaded_actuators_by_the_20_percent_rule_it_reports() {
     assert!(r.slips.is_empty(), "{:?}", r.slips);
     let judged: Vec<&ActuatorCurrent> = r.actuators.iter().filter(|a| a.judged).collect();
     assert!(judged.len() >= 4, "{judged:?}");
-    // Judged exactly when the initial current reaches the floor; unjudged ones carry no load.
+    // Judged exactly when the initial current reaches the floor and leaves the gearbox
+    // friction band (above the no-load current); unjudged ones carry no load the rule sees.
+    let i0 = f.control.motors["n20"].no_load_current_a;
     for a in &r.actuators {
-        assert_eq!(a.judged, a.initial_a.abs() >= 0.01, "{a:?}");
+        let i = a.initial_a.abs();
+        assert_eq!(a.judged, i >= 0.01 && i > i0, "{a:?}");
         assert!(a.min_a <= a.initial_a && a.initial_a <= a.max_a, "{a:?}");
     }
     let within = judged
@@ -120,6 +123,24 @@ fn a_60_s_hold_judges_the_loaded_actuators_by_the_20_percent_rule_it_reports() {
         .all(|a| a.max_relative_deviation.unwrap() <= 0.2);
     assert_eq!(r.current_rule_holds, within);
     assert_eq!(r.stable, within);
+}
+
+#[test]
+fn without_the_friction_band_rule_every_current_above_the_floor_is_judged() {
+    let f = fixture();
+    let opts = StaticHoldOptions {
+        skip_friction_band: false,
+        ..short_hold()
+    };
+    let all = static_hold(&f.model, &f.held, &f.control, &opts, 3).unwrap();
+    let banded = static_hold(&f.model, &f.held, &f.control, &short_hold(), 3).unwrap();
+    let i0 = f.control.motors["n20"].no_load_current_a;
+    for (a, b) in all.actuators.iter().zip(&banded.actuators) {
+        // The same simulation (the rule only judges it).
+        assert_eq!(a.initial_a, b.initial_a);
+        assert_eq!(a.judged, a.initial_a.abs() >= 0.01, "{a:?}");
+        assert_eq!(b.judged, a.judged && a.initial_a.abs() > i0, "{b:?}");
+    }
 }
 
 #[test]

@@ -44,6 +44,23 @@
 //! trials this made group c's plan stable and lifted group b from 1 to 2 of 3 trials
 //! (docs/paper-notes.md).
 //!
+//! **Slip history.** The regularised Coulomb law depends on the whole deformation since first
+//! contact, as if every load were applied proportionally from there. A pad that slid while the
+//! squeeze built up then sits far beyond its limit (elastic load `r` times `mu f_n`, `r >> 1`),
+//! and its tangent stiffness across the sliding direction is about `k / r`: a later load in
+//! another direction finds it almost without friction, although a real pad that has slid
+//! sticks again for any change of load except one that pushes on along the slip. So each solved
+//! grip also reports the plastic slip it leaves behind ([`CompliantGrip::history`],
+//! [`GripHistory`]): a contact whose elastic friction load exceeds [`SLIP_RESET_RATIO`] times
+//! its limit keeps only that much as elastic load, the rest of its tangential and torsional
+//! deformation is slip. [`compliant_grip_after`] solves the next load from that state (starting
+//! at the earlier solution, each friction component's deformation measured from its slip): at
+//! the earlier load the forces are the same to 0.03 % (the law at twice the limit gives 0.9997
+//! of it), and the pads that slid keep half their elastic stiffness across the slip and a
+//! stiffness of 0.2 % of it along the slip. A contact that separated starts again unloaded.
+//! This is the usual elastic-plastic reading of Coulomb friction (the slip is permanent, the
+//! elastic part recovers), with the smooth law kept for Newton's method.
+//!
 //! The solution is re-checked (force and actuator residuals) before it is reported; each
 //! contact is checked against its friction constraint (cone margin with the patch limits at
 //! its own force). The elastic model has no slip: a contact outside its cone is reported as
@@ -134,6 +151,49 @@ pub struct GripCommand {
     /// centre of mass]`, object frame.
     pub extra_wrench: [f64; 6],
 }
+
+/// The state a solved grip leaves for the next load on the same hand and contacts
+/// ([module docs](self), "Slip history"; [`compliant_grip_after`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GripHistory {
+    /// Per contact, the plastic slip per wrench component `[t tau n m_t m_tau m_n]` of its
+    /// contact frame (m for the forces' components, rad for the moments'; only the friction
+    /// components `t`, `tau` and `m_n` slip).
+    pub slip: Vec<[f64; 6]>,
+    /// Per contact, its normal force in the grip, N (where the next solve starts its
+    /// stiffnesses).
+    pub normal_force: Vec<f64>,
+    /// Object displacement `[m; rad]`, O, where the next solve starts.
+    pub object_displacement: [f64; 6],
+    /// Actuator deflection from first contact, rad, where the next solve starts.
+    pub actuator_deflection: Vec<f64>,
+    /// The external wrench the grip balanced (the problem's load plus the command's extra
+    /// wrench), O: the start of the next solve's load path.
+    pub wrench: [f64; 6],
+}
+
+impl GripHistory {
+    /// The history of the contacts `keep` only (in that order), e.g. for a grip re-solved
+    /// without contacts that slipped. `None` if an index is out of range.
+    pub fn subset(&self, keep: &[usize]) -> Option<GripHistory> {
+        let mut slip = Vec::with_capacity(keep.len());
+        let mut normal_force = Vec::with_capacity(keep.len());
+        for &i in keep {
+            slip.push(*self.slip.get(i)?);
+            normal_force.push(*self.normal_force.get(i)?);
+        }
+        Some(GripHistory {
+            slip,
+            normal_force,
+            ..self.clone()
+        })
+    }
+}
+
+/// Above this ratio of its elastic friction load to its limit, a contact keeps only this ratio
+/// as elastic load in the history it leaves; the rest is slip ([module docs](self)). At 2 the
+/// regularised law gives 0.9997 of the limit.
+pub const SLIP_RESET_RATIO: f64 = 2.0;
 
 /// What happened at one contact.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -273,9 +333,15 @@ pub struct CompliantGrip {
     offsets: Vec<usize>,
     #[serde(skip)]
     pairs: Vec<HertzPair>,
+    #[serde(skip)]
+    history: GripHistory,
 }
 
 impl CompliantGrip {
+    /// The slip and state this grip leaves for the next load ([`compliant_grip_after`]).
+    pub fn history(&self) -> &GripHistory {
+        &self.history
+    }
     /// The linear response at the solution (`None` when the loaded contacts do not restrain
     /// the object: `G K_t G^T` singular).
     pub fn linearization(&self) -> Option<GripLinearization> {
@@ -392,6 +458,30 @@ pub fn compliant_grip(
     command: &GripCommand,
     options: &CompliantGripOptions,
 ) -> Result<CompliantGrip, GraspError> {
+    solve(problem, command, options, None)
+}
+
+/// The grip of `problem` under `command` reached from an earlier grip of the same hand and
+/// contacts, whose slip and state `history` gives ([module docs](self), "Slip history"): a
+/// new load on a grip that is already held (a move of the arm, a contact lost). Newton's method
+/// starts at the earlier solution; when it does not converge there, the load goes from the
+/// earlier wrench to the new one in two halves. Errors as [`compliant_grip`], and a history of
+/// the wrong size or with non-finite values.
+pub fn compliant_grip_after(
+    problem: &GraspProblem,
+    command: &GripCommand,
+    options: &CompliantGripOptions,
+    history: &GripHistory,
+) -> Result<CompliantGrip, GraspError> {
+    solve(problem, command, options, Some(history))
+}
+
+fn solve(
+    problem: &GraspProblem,
+    command: &GripCommand,
+    options: &CompliantGripOptions,
+    history: Option<&GripHistory>,
+) -> Result<CompliantGrip, GraspError> {
     let hand = problem
         .hand()
         .ok_or_else(|| GraspError::invalid("problem.hand", "a compliant grip needs the hand"))?;
@@ -454,6 +544,35 @@ pub fn compliant_grip(
     let g = grasp.matrix().clone();
     let ja = &hand.jacobian * &hand.coupling;
     let m = g.ncols();
+    // The slip of the earlier grip per transmitted component (`G`'s column order), and the
+    // wrench it balanced.
+    let mut sigma = DVector::zeros(m);
+    let mut w_before = Vector6::zeros();
+    if let Some(h) = history {
+        if h.slip.len() != contacts.len() || h.normal_force.len() != contacts.len() {
+            return Err(GraspError::invalid(
+                "history.slip",
+                format!(
+                    "{} slips and {} normal forces for {} contacts",
+                    h.slip.len(),
+                    h.normal_force.len(),
+                    contacts.len()
+                ),
+            ));
+        }
+        check_len("history.actuator_deflection", &h.actuator_deflection, n_act)?;
+        check_len("history.normal_force", &h.normal_force, contacts.len())?;
+        check_len("history.object_displacement", &h.object_displacement, 6)?;
+        check_len("history.wrench", &h.wrench, 6)?;
+        for (i, slip) in h.slip.iter().enumerate() {
+            check_len(&format!("history.slip[{i}]"), slip, 6)?;
+            let (off, _, _) = layout.contacts[i];
+            for (k, &comp) in layout.models[i].components().iter().enumerate() {
+                sigma[off + k] = slip[comp];
+            }
+        }
+        w_before = Vector6::from_column_slice(&h.wrench);
+    }
     let w = problem.external_wrench().unwrap_or_else(Vector6::zeros)
         + Vector6::from_column_slice(&command.extra_wrench);
     let k_h: Vec<f64> = pairs
@@ -494,7 +613,13 @@ pub fn compliant_grip(
         };
         Frozen { k, e_n }
     };
-    let mut stiff: Vec<Frozen> = (0..contacts.len()).map(|i| stiff_at(i, 1.0)).collect();
+    // Where the stiffnesses start: at 1 N, or at the earlier grip's forces.
+    let first_stiff = || -> Vec<Frozen> {
+        (0..contacts.len())
+            .map(|i| stiff_at(i, history.map_or(1.0, |h| h.normal_force[i])))
+            .collect()
+    };
+    let mut stiff: Vec<Frozen> = first_stiff();
     let mus: Vec<f64> = layout.models.iter().map(|m| m.mu()).collect();
     // Per contact, its friction components (index in the model's components, and whether it
     // is the torsion `m_n`).
@@ -512,18 +637,45 @@ pub fn compliant_grip(
         .collect();
 
     // State z = [x; du]: the object where it is, the actuators [`START_FRACTION`] of the way
-    // to the squeeze command.
+    // to the squeeze command; or the earlier grip's state.
     let n = 6 + n_act;
     let start = || {
         let mut z = DVector::zeros(n);
-        for a in 0..n_act {
-            z[6 + a] = START_FRACTION * s[a];
+        match history {
+            Some(h) => {
+                for r in 0..6 {
+                    z[r] = h.object_displacement[r];
+                }
+                for a in 0..n_act {
+                    z[6 + a] = h.actuator_deflection[a];
+                }
+            }
+            None => {
+                for a in 0..n_act {
+                    z[6 + a] = START_FRACTION * s[a];
+                }
+            }
         }
         z
     };
     let mut z = start();
-    // The fraction of the external wrench `w` applied (1 but on the load path below).
+    // The fraction of the external wrench `w` applied (1 but on the load path below); after an
+    // earlier grip, the fraction of the way from its wrench to `w`.
     let load = std::cell::Cell::new(1.0f64);
+    let applied = |r: usize| -> f64 {
+        if history.is_some() {
+            w_before[r] + load.get() * (w[r] - w_before[r])
+        } else {
+            load.get() * w[r]
+        }
+    };
+    let applied_norm = || -> f64 {
+        if history.is_some() {
+            Vector6::from_fn(|r, _| applied(r)).norm()
+        } else {
+            load.get() * w.norm()
+        }
+    };
     // The contact forces and residual at `z`; with `want_tangent`, also the contacts' tangent
     // stiffness (block diagonal, one block per contact; an empty matrix otherwise: the line
     // search needs only the residual).
@@ -561,7 +713,7 @@ pub fn compliant_grip(
                 let k = &stiff[i].k;
                 for j in 0..len {
                     if j != kn {
-                        lambda[off + j] = k[j] * delta[off + j];
+                        lambda[off + j] = k[j] * (delta[off + j] - sigma[off + j]);
                         set_tangent(off + j, off + j, k[j]);
                     }
                 }
@@ -621,7 +773,7 @@ pub fn compliant_grip(
         // torques in one product.
         let mut grad = b.tr_mul(&lambda);
         for r in 0..6 {
-            grad[r] -= load.get() * w[r];
+            grad[r] -= applied(r);
         }
         for a in 0..n_act {
             grad[6 + a] -= ku[a] * (s[a] - du[a]) + ffv[a];
@@ -641,18 +793,25 @@ pub fn compliant_grip(
     // Stages as (restart from the start, fraction of the load). The direct solve from the
     // start; when it does not converge, the load path (module docs): the squeeze alone from the
     // start again, then the wrench applied from that solution.
+    // After an earlier grip: from its solution at once, then in two halves of the way from its
+    // wrench.
     let direct: &[(bool, f64)] = &[(false, 1.0)];
-    let path: &[(bool, f64)] = &[(true, 0.0), (false, 1.0)];
-    let attempts: &[&[(bool, f64)]] = if w.norm() > 0.0 {
-        &[direct, path]
+    let path: &[(bool, f64)] = if history.is_some() {
+        &[(true, 0.5), (false, 1.0)]
     } else {
-        &[direct]
+        &[(true, 0.0), (false, 1.0)]
     };
+    let moves = if history.is_some() {
+        (w - w_before).norm() > 0.0
+    } else {
+        w.norm() > 0.0
+    };
+    let attempts: &[&[(bool, f64)]] = if moves { &[direct, path] } else { &[direct] };
     'attempts: for (attempt, stages) in attempts.iter().enumerate() {
         for &(restart, fraction) in stages.iter() {
             if restart {
                 z = start();
-                stiff = (0..contacts.len()).map(|i| stiff_at(i, 1.0)).collect();
+                stiff = first_stiff();
             }
             load.set(fraction);
             settled = false;
@@ -669,7 +828,7 @@ pub fn compliant_grip(
                         .iter()
                         .map(|&(off, _, kn)| lambda[off + kn])
                         .sum();
-                    let target = options.tolerance * 1f64.max(load.get() * w.norm()).max(sum_fn);
+                    let target = options.tolerance * 1f64.max(applied_norm()).max(sum_fn);
                     let phi = merit(&grad);
                     if phi <= target {
                         converged = true;
@@ -876,6 +1035,52 @@ pub fn compliant_grip(
     } else {
         CompliantGripStatus::Holds
     };
+    // The slip this grip leaves (module docs, "Slip history").
+    let slip: Vec<[f64; 6]> = layout
+        .contacts
+        .iter()
+        .enumerate()
+        .map(|(i, &(off, _, kn))| {
+            let comps = layout.models[i].components();
+            let mut out = [0.0; 6];
+            for (k, &comp) in comps.iter().enumerate() {
+                out[comp] = sigma[off + k];
+            }
+            let loaded = lambda[off + kn] > 0.0;
+            let r = sliding_ratio[i];
+            let keep = if r > SLIP_RESET_RATIO {
+                SLIP_RESET_RATIO / r
+            } else {
+                1.0
+            };
+            for &(j, torsion) in &friction[i] {
+                if torsion && stiff[i].e_n <= 0.0 {
+                    continue;
+                }
+                let elastic = delta[off + j] - sigma[off + j];
+                // A separated contact starts again unloaded; a loaded one keeps `keep` of
+                // its elastic deformation.
+                let slid = if loaded {
+                    elastic * (1.0 - keep)
+                } else {
+                    elastic
+                };
+                out[comps[j]] = sigma[off + j] + slid;
+            }
+            out
+        })
+        .collect();
+    let history = GripHistory {
+        slip,
+        normal_force: layout
+            .contacts
+            .iter()
+            .map(|&(off, _, kn)| lambda[off + kn])
+            .collect(),
+        object_displacement: std::array::from_fn(|r| z[r]),
+        actuator_deflection: z.rows(6, n_act).iter().copied().collect(),
+        wrench: std::array::from_fn(|r| w[r]),
+    };
     let joint_torques = hand.jacobian.transpose() * &lambda;
     let actuator_torques = ja.transpose() * &lambda;
     Ok(CompliantGrip {
@@ -896,6 +1101,7 @@ pub fn compliant_grip(
         offsets: layout.contacts.iter().map(|c| c.0).collect(),
         models: layout.models,
         pairs,
+        history,
     })
 }
 

@@ -44,8 +44,8 @@ pub mod wrench;
 
 pub use analysis::{analyze_grasp, AnalysisOptions, ContactLimits, GraspAnalysis, QualityOutcome};
 pub use compliant_grip::{
-    compliant_grip, CompliantContact, CompliantGrip, CompliantGripOptions, CompliantGripStatus,
-    ContactState, GripCommand, GripLinearization,
+    compliant_grip, compliant_grip_after, CompliantContact, CompliantGrip, CompliantGripOptions,
+    CompliantGripStatus, ContactState, GripCommand, GripHistory, GripLinearization,
 };
 pub use cones::{cone_margin, friction_utilisation, DEFAULT_EDGES};
 pub use error::GraspError;

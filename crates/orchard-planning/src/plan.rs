@@ -39,6 +39,13 @@
 //!    round-off does not choose; a stable candidate's epsilon_L1 is computed for the tie, the
 //!    light analysis below leaving the quality out). A failing candidate ranks below any
 //!    stable one, and failures rank among themselves by how far they got (the order above).
+//!    Among candidates of one status, those whose fingers all close firmly onto the object
+//!    rank first ([`PlanOptions::min_approach_cosine`]): per finger the contact that its
+//!    closing drives most directly into the surface, `cos = v . n / |v|` with `v` the contact
+//!    point's velocity along the synergy and `n` the inward normal; a finger whose best contact
+//!    only grazes the object (its pad sweeps along the surface) touches at this placement and
+//!    misses it a fraction of a millimetre away, so the placement errors of a real grasp
+//!    (the trials' ±2 mm) lose it.
 //!
 //! Candidates are scored with a light analysis (force closure, the forces under the weight and
 //! the held grip through the load cases: `AnalysisParts::FORCES_ONLY`, which leaves out the
@@ -62,7 +69,7 @@ use orchard_grasp::analysis::{
 use orchard_grasp::problem::{ContactHertz, GraspProblem, LoadCase};
 use orchard_grasp::{CompliantGrip, GfoStatus, InfeasibilityReason};
 use orchard_kinematics::hand_jacobian::{hand_jacobian, HandContact};
-use orchard_kinematics::{forward_kinematics, KinematicsData};
+use orchard_kinematics::{forward_kinematics, point_jacobian_actuators, KinematicsData};
 use orchard_model::{ActuatorVector, HandModel};
 use orchard_object::{Object, Shape};
 use serde::Serialize;
@@ -158,6 +165,10 @@ pub struct PlanOptions {
     pub analysis: AnalysisOptions,
     /// Pad material name (`None`: the material library's default).
     pub pad_material: Option<String>,
+    /// Candidates whose every moving finger has a contact with at least this approach cosine
+    /// rank above those of the same status that do not (module docs, step 6; in [0, 1], 0:
+    /// no preference). Default 0.5: the contact point moves within 60 deg of the normal.
+    pub min_approach_cosine: f64,
 }
 
 impl Default for PlanOptions {
@@ -179,6 +190,7 @@ impl Default for PlanOptions {
                 ..AnalysisOptions::default()
             },
             pad_material: None,
+            min_approach_cosine: 0.5,
         }
     }
 }
@@ -352,6 +364,10 @@ pub struct GraspPlan {
     pub epsilon_l1: Option<f64>,
     /// Least cone margin of the held grip over the dynamic cases, N.
     pub dynamic_margin: Option<f64>,
+    /// How firmly the fingers close onto the object: over the fingers the synergy moves, the
+    /// least of each finger's best contact's approach cosine (module docs, step 6; `None`:
+    /// no moving finger touches).
+    pub approach_cosine: Option<f64>,
     /// The held grip under the weight (`None`: the candidate failed before it).
     pub held_grip: Option<PlannedHeldGrip>,
     pub load_cases: Vec<PlannedLoadCase>,
@@ -396,6 +412,11 @@ struct Evaluation {
     status: PlanStatus,
     score: f64,
     tie: f64,
+    /// [`GraspPlan::approach_cosine`] (NaN: not closed).
+    approach: f64,
+    /// Whether `approach` reaches [`PlanOptions::min_approach_cosine`] (or no moving finger
+    /// touches).
+    firm: bool,
     hand_from_object: Isometry3<f64>,
     closing: Closing,
     contacts: Vec<TouchContact>,
@@ -426,6 +447,9 @@ fn better(a: &Evaluation, b: &Evaluation) -> bool {
     let (ra, rb) = (a.status.rank(), b.status.rank());
     if ra != rb {
         return ra > rb;
+    }
+    if a.firm != b.firm {
+        return a.firm;
     }
     // (-inf against -inf gives NaN: equal.)
     if (a.score - b.score).abs() > SCORE_RESOLUTION {
@@ -500,6 +524,12 @@ fn context<'a>(
     options: &'a PlanOptions,
 ) -> Result<Context<'a>, PlanningError> {
     options.analysis.validate().map_err(PlanningError::Grasp)?;
+    if !(0.0..=1.0).contains(&options.min_approach_cosine) {
+        return Err(PlanningError::invalid(
+            "min_approach_cosine",
+            format!("must be in [0, 1], got {}", options.min_approach_cosine),
+        ));
+    }
     let shape = object.shape().ok_or_else(|| {
         PlanningError::invalid("object.shape", "an object to grasp needs a shape")
     })?;
@@ -845,10 +875,13 @@ fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) ->
         Ok(b) => b,
         Err(failed) => return *failed,
     };
+    let (approach, firm) = approach(ctx, &closing, &contacts);
     let fail = |status: PlanStatus, closing: Closing, contacts: Vec<TouchContact>| Evaluation {
         status,
         score: f64::NEG_INFINITY,
         tie: f64::NEG_INFINITY,
+        approach,
+        firm,
         hand_from_object,
         closing,
         contacts,
@@ -877,11 +910,45 @@ fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) ->
         status,
         score,
         tie,
+        approach,
+        firm,
         hand_from_object,
         closing,
         contacts,
         analysis: Some(analysis),
         held,
+    }
+}
+
+/// The approach of the closing onto the object (module docs, step 6): over the fingers with a
+/// contact that the synergy moves, the least of each finger's best `v . n / |v|` (`v` the
+/// contact point's velocity in H per unit of synergy, `n` the inward normal), and whether it
+/// reaches [`PlanOptions::min_approach_cosine`] (true when no moving finger touches).
+fn approach(ctx: &Context<'_>, closing: &Closing, contacts: &[TouchContact]) -> (f64, bool) {
+    let model = ctx.model;
+    let mut kin = KinematicsData::new(model);
+    forward_kinematics(model, &mut kin, &closing.joint_positions);
+    let synergy = ctx.target.synergy.as_dvector();
+    let mut jac = nalgebra::Matrix6xX::zeros(model.actuator_count());
+    let mut best: Vec<Option<f64>> = vec![None; model.fingers().len()];
+    for c in contacts {
+        let Some(f) = c.finger else { continue };
+        if point_jacobian_actuators(model, &kin, c.link, &c.point_link, &mut jac).is_err() {
+            continue;
+        }
+        let v = jac.fixed_rows::<3>(0) * synergy;
+        let speed = v.norm();
+        // A still finger (or one the synergy barely moves at the contact) has no approach.
+        if speed.is_nan() || speed <= 1e-9 {
+            continue;
+        }
+        let cos = v.dot(&c.frame_h.n.into_inner()) / speed;
+        best[f] = Some(best[f].map_or(cos, |b: f64| b.max(cos)));
+    }
+    let least = best.into_iter().flatten().reduce(f64::min);
+    match least {
+        Some(a) => (a, a >= ctx.options.min_approach_cosine),
+        None => (f64::NAN, true),
     }
 }
 
@@ -906,6 +973,8 @@ fn close_and_build(
             status,
             score: f64::NEG_INFINITY,
             tie: f64::NEG_INFINITY,
+            approach: f64::NAN,
+            firm: false,
             hand_from_object: *hand_from_object,
             closing,
             contacts,
@@ -1249,7 +1318,7 @@ fn hold(
     let reference = squeeze::squeeze_only(problem, &command, options)?;
     let weight = squeeze::squeeze(problem, &command, options)?;
     let cases = if slip(&weight, &reference, options).is_none() {
-        squeeze::hold_cases(problem, &command, options)?
+        squeeze::hold_cases(problem, &command, &weight, options)?
     } else {
         Vec::new()
     };
@@ -1603,6 +1672,7 @@ fn report(ctx: &Context<'_>, e: Evaluation, evaluations: usize, start: Instant) 
         force_closure: e.analysis.as_ref().and_then(|a| a.force_closure),
         epsilon_l1: e.analysis.as_ref().and_then(|a| a.epsilon_l1),
         dynamic_margin,
+        approach_cosine: e.approach.is_finite().then_some(e.approach),
         held_grip,
         load_cases,
         closing: e.closing,
@@ -1626,12 +1696,27 @@ mod tests {
             status: PlanStatus::Stable,
             score,
             tie,
+            approach: 1.0,
+            firm: true,
             hand_from_object: Isometry3::identity(),
             closing: Closing::empty(&model, "test"),
             contacts: Vec::new(),
             analysis: None,
             held: None,
         }
+    }
+
+    #[test]
+    fn a_candidate_whose_fingers_close_onto_the_object_ranks_above_a_grazing_one_of_its_status() {
+        let firm = stable(0.001, 0.01);
+        let mut grazing = stable(0.5, 0.09);
+        grazing.approach = 0.05;
+        grazing.firm = false;
+        assert!(better(&firm, &grazing) && !better(&grazing, &firm));
+        // The status still comes first: a firm failure ranks below a grazing stable grasp.
+        let mut failed = stable(f64::NEG_INFINITY, 0.0);
+        failed.status = PlanStatus::NotForceClosure { reason: "x".into() };
+        assert!(better(&grazing, &failed) && !better(&failed, &grazing));
     }
 
     #[test]

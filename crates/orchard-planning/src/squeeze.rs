@@ -13,8 +13,11 @@
 //!
 //! [`hold_cases`] applies each load case (the paper's 1.8 m/s² dynamic test, section 5.1) as
 //! the extra inertial wrench `-m a` on the same command: the servos do not re-plan during the
-//! move. A case holds when the compliant grip finds an equilibrium with every loaded contact
-//! inside its friction constraint (contacts may separate).
+//! move. Each case starts from the grip under the weight and the slip that grip left
+//! (`orchard_grasp::compliant_grip_after`): a pad the squeeze slid onto its friction limit
+//! sticks again under a load that does not push it on along its slip. A case holds when the
+//! compliant grip finds an equilibrium with every loaded contact inside its friction
+//! constraint (contacts may separate).
 //!
 //! Frames and units: SI; the problem and the wrenches are in the object frame O; squeeze and
 //! deflections in rad (m for a linear actuator) per actuator, positive the way the synergy
@@ -23,7 +26,9 @@
 use nalgebra::Vector6;
 use orchard_grasp::analysis::GraspAnalysis;
 use orchard_grasp::problem::GraspProblem;
-use orchard_grasp::{compliant_grip, CompliantGrip, CompliantGripOptions, GripCommand};
+use orchard_grasp::{
+    compliant_grip, compliant_grip_after, CompliantGrip, CompliantGripOptions, GripCommand,
+};
 use orchard_model::ActuatorVector;
 use serde::Serialize;
 
@@ -214,10 +219,12 @@ pub fn squeeze(
 }
 
 /// The same command held through each of the problem's load cases: per case, the grip with
-/// the case's inertial wrench (the case's full wrench minus the main one) added.
+/// the case's inertial wrench (the case's full wrench minus the main one) added, reached from
+/// `weight`, the grip of `command` under the weight (module docs).
 pub fn hold_cases(
     problem: &GraspProblem,
     command: &GripCommand,
+    weight: &CompliantGrip,
     options: &SqueezeOptions,
 ) -> Result<Vec<CompliantGrip>, PlanningError> {
     let base = problem.external_wrench().unwrap_or_else(Vector6::zeros);
@@ -235,7 +242,12 @@ pub fn hold_cases(
             for k in 0..6 {
                 c.extra_wrench[k] += extra[k];
             }
-            squeeze(problem, &c, options)
+            Ok(compliant_grip_after(
+                problem,
+                &c,
+                &options.grip,
+                weight.history(),
+            )?)
         })
         .collect()
 }

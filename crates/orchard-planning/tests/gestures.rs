@@ -468,7 +468,7 @@ fn an_out_of_range_preshape_angle_names_the_actuator_and_its_limit() {
     // A swing angle inside the actuator's range is also checked on each coupled joint.
     let text = edit(
         "three_finger_pinch",
-        "index_ring_swing = 6.0",
+        "index_ring_swing = 12.0",
         "index_ring_swing = -25.0",
     );
     let lib = GestureLibrary::from_toml_str(&text, "gestures.toml").unwrap();

@@ -440,15 +440,36 @@ fn an_object_placed_into_the_open_hand_is_pushed_out_before_the_hand_closes() {
 
 /// A trial whose closing misses an expected contact is still analysed: `close_at` builds the
 /// problem from the contacts there are and reports the missing ones as `formation` (the
-/// plan's `insufficient_contact`), so that the stability tests decide whether they hold.
+/// plan's `insufficient_contact`), so that the stability tests decide whether they hold. The
+/// four-finger pinch with its fingers spread by 10 deg (the preshape before the approach
+/// criterion, docs/gestures.md): its ring pad grazes the fruit's side (approach cosine 0.01),
+/// and a 2 mm shift loses it.
 #[test]
 fn a_closing_that_misses_an_expected_contact_still_gives_the_problem_of_the_contacts_it_made() {
-    let (model, geometry, target, object) = closing_setup("four_finger_pinch", "large_citrus_61");
+    let model = orchard_hand();
+    let geometry = GeometryModel::from_hand(&model).unwrap();
+    let object = builtin_object("large_citrus_61").unwrap();
+    let text = GestureLibrary::builtin_toml();
+    let start = text.find("name = \"four_finger_pinch\"").unwrap();
+    let at = start + text[start..].find("index_ring_swing = 0.0").unwrap();
+    let spread = format!(
+        "{}index_ring_swing = 10.0{}",
+        &text[..at],
+        &text[at + "index_ring_swing = 0.0".len()..]
+    );
+    let lib = GestureLibrary::from_toml_str(&spread, "gestures.toml").unwrap();
+    let gesture = lib
+        .gesture("four_finger_pinch")
+        .unwrap()
+        .validate_for(&model)
+        .unwrap();
+    let target = orchard_planning::gesture_plan::plan_target(&gesture, &object).unwrap();
     let options = PlanOptions::default();
-    let p = plan("four_finger_pinch", "large_citrus_61");
+    let p = plan_gesture(&model, &lib, "four_finger_pinch", &object, &options).unwrap();
     assert!(p.status.is_stable(), "{}", p.status);
-    // The ring pad touches the edge of the fruit: a shift of 2 mm away from it (+x_H, toward
-    // the index side, or along -z_H) loses it for some direction; find one.
+    let approach = p.approach_cosine.unwrap();
+    assert!(approach < 0.1, "precondition: a grazing finger: {approach}");
+    // A shift of 2 mm along some axis loses the ring; find one.
     let mut found = None;
     for axis in 0..3 {
         for sign in [1.0, -1.0] {
@@ -483,4 +504,48 @@ fn a_closing_that_misses_an_expected_contact_still_gives_the_problem_of_the_cont
         "{}",
         judged.status
     );
+}
+
+/// The plan's approach cosine against finite differences: each contact point (fixed on its
+/// link) moved by forward kinematics along a small step of the synergy, its velocity projected
+/// on the contact normal; per finger the best, over the fingers the least.
+#[test]
+fn the_approach_cosine_is_the_contact_points_closing_direction_against_the_normal() {
+    for (gesture, object) in [
+        ("two_finger_pinch", "cherry_tomato_26"),
+        ("three_finger_grasp", "large_citrus_61"),
+    ] {
+        let (model, _, target, _) = closing_setup(gesture, object);
+        let p = plan(gesture, object);
+        let u0 = p.closing.actuator_positions.clone();
+        let step = 1e-6;
+        let mut u1 = u0.clone();
+        for a in 0..u1.len() {
+            u1[a] += step * target.synergy[a];
+        }
+        let mut k0 = KinematicsData::new(&model);
+        let mut k1 = KinematicsData::new(&model);
+        forward_kinematics(&model, &mut k0, &model.joints_from_actuators(&u0));
+        forward_kinematics(&model, &mut k1, &model.joints_from_actuators(&u1));
+        let mut best: std::collections::BTreeMap<String, f64> = Default::default();
+        for c in &p.contacts {
+            let Some(finger) = &c.finger else { continue };
+            let link = model.link_id(&c.link).unwrap();
+            let x = nalgebra::Point3::from(c.position_h);
+            let local = k0.hand_from_link[link.0].inverse_transform_point(&x);
+            let v = (k1.hand_from_link[link.0] * local - x) / step;
+            if v.norm() < 1e-6 {
+                continue;
+            }
+            let cos = v.dot(&nalgebra::Vector3::from(c.normal_h)) / v.norm();
+            let e = best.entry(finger.clone()).or_insert(f64::NEG_INFINITY);
+            *e = e.max(cos);
+        }
+        let least = best.values().copied().fold(f64::INFINITY, f64::min);
+        let reported = p.approach_cosine.unwrap();
+        assert!(
+            (least - reported).abs() < 1e-4,
+            "{gesture}: {reported} vs finite differences {least} ({best:?})"
+        );
+    }
 }

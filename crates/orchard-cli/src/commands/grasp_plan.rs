@@ -129,10 +129,11 @@ pub fn render(p: &GraspPlan) -> String {
     }
     s.push_str(&t.render());
     s.push_str(&format!(
-        "force closure: {}; epsilon_L1 {}\n",
+        "force closure: {}; epsilon_L1 {}; approach cosine {}\n",
         p.force_closure
             .map_or("not analysed".into(), |b| b.to_string()),
-        opt(p.epsilon_l1, 1.0, 4)
+        opt(p.epsilon_l1, 1.0, 4),
+        opt(p.approach_cosine, 1.0, 2)
     ));
     if !p.load_cases.is_empty() {
         let mut t = Table::new(["load case (held grip)", "verdict", "least margin N"]);

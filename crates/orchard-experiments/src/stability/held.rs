@@ -31,8 +31,8 @@ use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
 use orchard_control::{ControlParams, HandServo};
 use orchard_grasp::problem::GraspProblem;
 use orchard_grasp::{
-    compliant_grip, CompliantGrip, CompliantGripOptions, CompliantGripStatus, ContactState,
-    GripCommand, GripLinearization,
+    compliant_grip, compliant_grip_after, CompliantGrip, CompliantGripOptions, CompliantGripStatus,
+    ContactState, GripCommand, GripHistory, GripLinearization,
 };
 use orchard_model::{ActuatorVector, HandModel};
 use serde::Serialize;
@@ -105,7 +105,12 @@ impl HeldGrasp {
         let squeeze = command.squeeze.clone();
         let initial_penetration = command.initial_penetration.clone().unwrap_or_default();
         let all: Vec<usize> = (0..problem.contacts().len()).collect();
-        let grip = solve_grip(&problem, &command, &options.grip, &all, 1.0)?;
+        let grip = settled(
+            &problem,
+            &command,
+            &options.grip,
+            solve_grip(&problem, &command, &options.grip, &all, 1.0, None)?,
+        )?;
         Ok(HeldGrasp {
             problem,
             first_contact,
@@ -138,20 +143,44 @@ impl HeldGrasp {
         friction_scale: f64,
         extra_wrench: [f64; 6],
     ) -> Result<CompliantGrip, ExperimentError> {
-        let command = GripCommand {
+        solve_grip(
+            &self.problem,
+            &self.command(extra_wrench),
+            &self.options.grip,
+            keep,
+            friction_scale,
+            None,
+        )
+    }
+
+    /// The grip of the contacts `keep` under the extra wrench `extra_wrench` (O), reached from
+    /// an earlier grip of the same contacts whose slip and state `history` gives
+    /// (`orchard_grasp::compliant_grip_after`: a load change on a grip already held).
+    pub fn solve_after(
+        &self,
+        keep: &[usize],
+        extra_wrench: [f64; 6],
+        history: &GripHistory,
+    ) -> Result<CompliantGrip, ExperimentError> {
+        solve_grip(
+            &self.problem,
+            &self.command(extra_wrench),
+            &self.options.grip,
+            keep,
+            1.0,
+            Some(history),
+        )
+    }
+
+    /// The servo command of the hold with `extra_wrench` on the object.
+    fn command(&self, extra_wrench: [f64; 6]) -> GripCommand {
+        GripCommand {
             squeeze: self.squeeze.clone(),
             actuator_stiffness: self.actuator_stiffness.clone(),
             feedforward_torque: self.feedforward.clone(),
             initial_penetration: Some(self.initial_penetration.clone()),
             extra_wrench,
-        };
-        solve_grip(
-            &self.problem,
-            &command,
-            &self.options.grip,
-            keep,
-            friction_scale,
-        )
+        }
     }
 
     /// The same held grasp with every friction coefficient times `scale` (re-solved).
@@ -159,7 +188,13 @@ impl HeldGrasp {
         let all: Vec<usize> = (0..self.problem.contacts().len()).collect();
         let mut held = self.clone();
         held.problem = subset_problem(&self.problem, &all, scale)?;
-        held.grip = held.solve(&all, 1.0)?;
+        let command = held.command([0.0; 6]);
+        held.grip = settled(
+            &held.problem,
+            &command,
+            &held.options.grip,
+            held.solve(&all, 1.0)?,
+        )?;
         Ok(held)
     }
 
@@ -261,13 +296,33 @@ pub fn subset_problem(
     Ok(p)
 }
 
-/// `command` holds every contact's initial penetration; the grip of the contacts `keep`.
+/// The held grip `grip` (every contact of `problem`, under `command`) solved once more from the
+/// slip it left (`orchard_grasp::compliant_grip_after`): the pads the squeeze slid onto their
+/// friction limits keep only twice their limit as elastic load, so the grip's linear response
+/// sees them stick across their slip as a pad that has slid does. Forces change by at most
+/// 0.03 %. A grip that does not hold, or whose settled solve does not, is returned as it is.
+fn settled(
+    problem: &GraspProblem,
+    command: &GripCommand,
+    options: &CompliantGripOptions,
+    grip: CompliantGrip,
+) -> Result<CompliantGrip, ExperimentError> {
+    if !grip.status.holds() {
+        return Ok(grip);
+    }
+    let again = compliant_grip_after(problem, command, options, grip.history())?;
+    Ok(if again.status.holds() { again } else { grip })
+}
+
+/// `command` holds every contact's initial penetration; the grip of the contacts `keep`
+/// (from `history`, of those contacts, when given).
 fn solve_grip(
     problem: &GraspProblem,
     command: &GripCommand,
     options: &CompliantGripOptions,
     keep: &[usize],
     friction_scale: f64,
+    history: Option<&GripHistory>,
 ) -> Result<CompliantGrip, ExperimentError> {
     let sub = subset_problem(problem, keep, friction_scale)?;
     let all = command.initial_penetration.as_deref().unwrap_or(&[]);
@@ -279,7 +334,10 @@ fn solve_grip(
         ),
         ..command.clone()
     };
-    Ok(compliant_grip(&sub, &command, options)?)
+    Ok(match history {
+        Some(h) => compliant_grip_after(&sub, &command, options, h)?,
+        None => compliant_grip(&sub, &command, options)?,
+    })
 }
 
 /// A slip the simulation saw.
@@ -407,7 +465,7 @@ pub(crate) fn slide(
     w_d: &DVector<f64>,
 ) -> Result<Result<(LinearGrip, SlipEvent), String>, ExperimentError> {
     let extra: [f64; 6] = std::array::from_fn(|k| w_d[k]);
-    let new = held.solve_under(&grip.keep, 1.0, extra)?;
+    let new = held.solve_after(&grip.keep, extra, grip.grip.history())?;
     if !new.status.holds() {
         return Ok(Err(format!(
             "re-solved with sliding, the grip {}",

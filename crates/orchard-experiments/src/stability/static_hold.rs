@@ -9,7 +9,13 @@
 //! instantaneous current by several mA), the initial value being the first window after
 //! `settle_s`. Actuators whose initial current is below `min_current_a` carry no load (their
 //! fingers do not touch or are not squeezed) and are not judged: +-20 % of nothing is a band
-//! the noise alone leaves (the print gives no floor; docs/paper-notes.md, defaults).
+//! the noise alone leaves (the print gives no floor; docs/paper-notes.md, defaults). Nor, by
+//! default ([`StaticHoldOptions::skip_friction_band`]), are actuators whose initial current is
+//! at most their motor's no-load current: the gearbox friction (Coulomb, `k_t I0`) holds such
+//! a motor at standstill, so its current may sit anywhere within `I0` of the load's
+//! `tau / k_t` and drifts there with the noise and the disturbances while the load stays what
+//! it was (a still thumb of the palm grasp drifts from 38 to 30 mA with no slip and no change
+//! of its contact force); the rule is a test of the load, and it cannot see these.
 //!
 //! Next to it, the slips the model saw ([`crate::stability::held`], "Slip"): a contact
 //! leaving its friction constraint first slides (the grip re-solved with sliding under the
@@ -25,7 +31,7 @@
 
 use nalgebra::DVector;
 use orchard_control::{ControlParams, Series};
-use orchard_grasp::CompliantGripStatus;
+use orchard_grasp::{CompliantGrip, CompliantGripStatus};
 use orchard_model::{ActuatorVector, HandModel};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -49,6 +55,9 @@ pub struct StaticHoldOptions {
     pub current_band: f64,
     /// Initial currents below this are not judged, A.
     pub min_current_a: f64,
+    /// Do not judge an actuator whose initial current is at most its motor's no-load current
+    /// (module docs: within the gearbox friction band the current does not follow the load).
+    pub skip_friction_band: bool,
     /// Disturbance force per component, as a fraction of the weight.
     pub disturbance_fraction: f64,
     /// How long each disturbance force lasts, s.
@@ -65,6 +74,7 @@ impl Default for StaticHoldOptions {
             current_window_s: 0.1,
             current_band: 0.2,
             min_current_a: 0.01,
+            skip_friction_band: true,
             disturbance_fraction: 0.05,
             disturbance_interval_s: 0.5,
             record_traces: false,
@@ -154,7 +164,8 @@ pub struct ActuatorCurrent {
     pub max_a: f64,
     /// Largest `|I - I_initial| / |I_initial|` (judged actuators only).
     pub max_relative_deviation: Option<f64>,
-    /// Whether the rule applies (initial current at least `min_current_a`).
+    /// Whether the rule applies (initial current at least `min_current_a` and, with
+    /// `skip_friction_band`, above the motor's no-load current).
     pub judged: bool,
 }
 
@@ -183,24 +194,27 @@ pub struct StaticHoldReport {
     pub current_traces: Vec<Series>,
 }
 
-/// After `slipping` (indices into `keep`) slipped: the grip re-solved without them, repeated
-/// while the re-solved grip slips; `Err(reason)` when nothing holds.
+/// After `slipping` (indices into `keep`) slipped from the grip `from` (of the contacts
+/// `keep`): the grip re-solved without them from the slip `from` left, repeated while the
+/// re-solved grip slips; `Err(reason)` when nothing holds.
 pub(crate) fn resolve_after_slip(
     held: &HeldGrasp,
+    from: &CompliantGrip,
     mut keep: Vec<usize>,
     mut slipping: Vec<usize>,
 ) -> Result<Result<LinearGrip, String>, ExperimentError> {
+    let mut history = from.history().clone();
     loop {
-        keep = keep
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| !slipping.contains(k))
-            .map(|(_, &i)| i)
-            .collect();
+        let kept: Vec<usize> = (0..keep.len()).filter(|k| !slipping.contains(k)).collect();
+        keep = kept.iter().map(|&k| keep[k]).collect();
         if keep.is_empty() {
             return Ok(Err("no contact left".into()));
         }
-        let grip = held.solve(&keep, 1.0)?;
+        history = history
+            .subset(&kept)
+            .ok_or_else(|| ExperimentError::invalid("slipping", "a contact index out of range"))?;
+        let grip = held.solve_after(&keep, [0.0; 6], &history)?;
+        history = grip.history().clone();
         match &grip.status {
             CompliantGripStatus::Slips { .. } => {
                 slipping = grip
@@ -240,7 +254,7 @@ pub(crate) fn starting_grip(
                 .map(|(k, _)| k)
                 .collect();
             let names = contacts.clone();
-            let r = resolve_after_slip(held, all, slipping)?;
+            let r = resolve_after_slip(held, &grip, all, slipping)?;
             slips.push(SlipEvent {
                 time_s: 0.0,
                 contacts: names,
@@ -318,6 +332,18 @@ pub fn static_hold(
     let mut done_steps = 0;
     let mut load = ActuatorVector::zeros(n);
     let mut slides = Vec::new();
+    // Per actuator, the no-load current its initial current must exceed to be judged (module
+    // docs; `None`: no such floor).
+    let friction_band: Vec<Option<f64>> = (0..n)
+        .map(|a| {
+            options
+                .skip_friction_band
+                .then(|| servo.motor(a).no_load_current())
+        })
+        .collect();
+    let judged_at = |a: usize, init: f64| {
+        init.abs() >= options.min_current_a && friction_band[a].is_none_or(|i0| init.abs() > i0)
+    };
     for k in 0..steps {
         let Some(g) = grip.as_mut() else { break };
         let t = servo.time_s();
@@ -345,7 +371,7 @@ pub fn static_hold(
                 .map(|&i| g.grip.contacts[i].name.clone())
                 .collect();
             let keep = g.keep.clone();
-            let r = resolve_after_slip(held, keep, slipping)?;
+            let r = resolve_after_slip(held, &g.grip, keep, slipping)?;
             slips.push(SlipEvent {
                 time_s: t,
                 contacts: contacts.clone(),
@@ -398,7 +424,7 @@ pub fn static_hold(
                     for a in 0..n {
                         let init = windows[a][0];
                         let v = windows[a][idx];
-                        if init.abs() >= options.min_current_a
+                        if judged_at(a, init)
                             && (v - init).abs() > options.current_band * init.abs()
                         {
                             first_deviation = Some(StaticFailure::CurrentDeviation {
@@ -418,7 +444,7 @@ pub fn static_hold(
         .map(|a| {
             let w = &windows[a];
             let init = w.first().copied().unwrap_or(0.0);
-            let judged = !w.is_empty() && init.abs() >= options.min_current_a;
+            let judged = !w.is_empty() && judged_at(a, init);
             let dev = judged.then(|| {
                 w.iter()
                     .map(|v| (v - init).abs() / init.abs())

@@ -491,3 +491,125 @@ fn the_stall_rule_leaves_every_converged_grip_unchanged() {
     }
     assert!(converged >= 5, "{converged}");
 }
+
+/// The elastic friction load over the limit, `r`, at which the regularised law gives the
+/// fraction `rho` of the limit: `r g(r) = rho` with `g(r) = (1 + r^8)^(-1/8)`, so
+/// `r = rho (1 - rho^8)^(-1/8)` (solved by hand from the law in the module docs).
+fn ratio_for_fraction(rho: f64) -> f64 {
+    rho * (1.0 - rho.powi(8)).powf(-1.0 / 8.0)
+}
+
+/// Two opposed fingers squeezing along x, the weight along -y carried by friction at
+/// `fraction` of the pads' limit `2 mu f_n`; the problem and the squeeze's normal force.
+fn opposed_pads_under_weight(fraction: f64) -> (GraspProblem, f64) {
+    let dirs = [Vector3::x(), -Vector3::x()];
+    let mu = 0.5;
+    let f_n = spring_balance_force(0.1, LEVER, K_U);
+    let mass = fraction * 2.0 * mu * f_n / 9.81;
+    let p = problem(&dirs, &[LEVER; 2], mu, mass, Vector3::new(0.0, -9.81, 0.0));
+    (p, f_n)
+}
+
+#[test]
+fn a_pad_that_slid_keeps_its_slip_when_the_load_is_taken_off() {
+    // Loaded to 1 - 1e-5 of the limit, the pads slide (r = 3.25 > 2); with the weight taken
+    // off (an extra wrench cancelling it) the tangential forces vanish, and the object stays
+    // where the slip put it: the share 1 - 2/r of its displacement under the weight, the rest
+    // (elastic) recovered. Without the history the law is path-independent and the object
+    // would return to 0.
+    let rho = 1.0 - 1e-5;
+    let (p, f_n) = opposed_pads_under_weight(rho);
+    let loaded = compliant_grip(&p, &command(2, 0.1), &sliding()).unwrap();
+    assert!(
+        matches!(
+            loaded.status,
+            CompliantGripStatus::HoldsAtFrictionLimit { .. }
+        ),
+        "precondition: both pads slid: {}",
+        loaded.status
+    );
+    for c in &loaded.contacts {
+        assert!((c.normal_force - f_n).abs() < 1e-9 * f_n, "{c:?}");
+    }
+    let r = ratio_for_fraction(rho);
+    assert!(r > SLIP_RESET_RATIO, "precondition: r = {r}");
+    let y_loaded = loaded.object_displacement[1];
+    assert!(
+        y_loaded < 0.0,
+        "the weight moves the object down: {y_loaded}"
+    );
+
+    let mut off = command(2, 0.1);
+    let weight = p.external_wrench().unwrap();
+    for k in 0..6 {
+        off.extra_wrench[k] = -weight[k];
+    }
+    let unloaded = compliant_grip_after(&p, &off, &sliding(), loaded.history()).unwrap();
+    assert_eq!(unloaded.status, CompliantGripStatus::Holds, "{unloaded:?}");
+    for c in &unloaded.contacts {
+        let t = c.wrench[0].hypot(c.wrench[1]);
+        assert!(t < 1e-9, "{}: tangential force {t} N", c.name);
+        assert!((c.normal_force - f_n).abs() < 1e-9 * f_n, "{c:?}");
+    }
+    let expected = y_loaded * (1.0 - SLIP_RESET_RATIO / r);
+    let y = unloaded.object_displacement[1];
+    assert!(
+        (y - expected).abs() < 1e-6 * expected.abs(),
+        "{y} vs {expected} (under the weight {y_loaded})"
+    );
+    // The same unloading without the history: back to the start.
+    let fresh = compliant_grip(&p, &off, &sliding()).unwrap();
+    assert!(fresh.object_displacement[1].abs() < 1e-9 * y_loaded.abs());
+}
+
+#[test]
+fn a_grip_continued_under_its_own_load_balances_it_with_the_same_forces() {
+    // Below twice the limit nothing is reset: the continued grip is the same solution. Above
+    // it (the second case), the pads slide on until the law gives the load again.
+    for rho in [0.6, 1.0 - 1e-5] {
+        let (p, _) = opposed_pads_under_weight(rho);
+        let cmd = command(2, 0.1);
+        let first = compliant_grip(&p, &cmd, &sliding()).unwrap();
+        assert!(first.status.holds(), "{}", first.status);
+        let again = compliant_grip_after(&p, &cmd, &sliding(), first.history()).unwrap();
+        assert!(again.status.holds(), "{}", again.status);
+        let weight = p.external_wrench().unwrap();
+        for (a, b) in first.contacts.iter().zip(&again.contacts) {
+            for k in 0..6 {
+                assert!(
+                    (a.wrench[k] - b.wrench[k]).abs() < 1e-9 * weight.norm(),
+                    "rho {rho}: {} component {k}: {} vs {}",
+                    a.name,
+                    a.wrench[k],
+                    b.wrench[k]
+                );
+            }
+        }
+        if rho < 0.9 {
+            for k in 0..6 {
+                let d = (first.object_displacement[k] - again.object_displacement[k]).abs();
+                assert!(d < 1e-12, "rho {rho}: displacement {k} moved by {d}");
+            }
+        } else {
+            // Slides on along the slip (down), never back.
+            assert!(again.object_displacement[1] <= first.object_displacement[1] + 1e-15);
+        }
+    }
+}
+
+#[test]
+fn a_history_of_another_grasp_is_an_error_naming_it() {
+    let (p, _) = opposed_pads_under_weight(0.5);
+    let grip = compliant_grip(&p, &command(2, 0.1), &sliding()).unwrap();
+    let short = grip.history().subset(&[0]).unwrap();
+    let err = compliant_grip_after(&p, &command(2, 0.1), &sliding(), &short).unwrap_err();
+    assert!(err.to_string().contains("history.slip"), "{err}");
+    let mut bad = grip.history().clone();
+    bad.actuator_deflection.push(0.0);
+    let err = compliant_grip_after(&p, &command(2, 0.1), &sliding(), &bad).unwrap_err();
+    assert!(
+        err.to_string().contains("history.actuator_deflection"),
+        "{err}"
+    );
+    assert!(grip.history().subset(&[2]).is_none());
+}
