@@ -12,9 +12,22 @@ use serde::{Deserialize, Serialize};
 macro_rules! typed_vector {
     ($name:ident, $what:literal) => {
         #[doc = concat!("A vector with one entry per ", $what, ".")]
-        #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-        #[serde(transparent)]
+        #[doc = ""]
+        #[doc = "Serialised as a plain array of numbers (not nalgebra's `[[values], rows, null]`)."]
+        #[derive(Clone, Debug, PartialEq)]
         pub struct $name(DVector<f64>);
+
+        impl Serialize for $name {
+            fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                self.0.as_slice().serialize(serializer)
+            }
+        }
+
+        impl<'de> Deserialize<'de> for $name {
+            fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+                Vec::<f64>::deserialize(deserializer).map(Self::from_vec)
+            }
+        }
 
         impl $name {
             #[doc = concat!("All zeros, one entry per ", $what, ".")]
@@ -80,3 +93,20 @@ macro_rules! typed_vector {
 
 typed_vector!(JointVector, "movable joint (degree of freedom)");
 typed_vector!(ActuatorVector, "actuator");
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn typed_vectors_are_plain_json_arrays_and_read_back() {
+        let q = JointVector::from_slice(&[0.5, -1.25, 0.0]);
+        let text = serde_json::to_string(&q).unwrap();
+        assert_eq!(text, "[0.5,-1.25,0.0]");
+        let back: JointVector = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, q);
+        let u: ActuatorVector = serde_json::from_str("[]").unwrap();
+        assert!(u.is_empty());
+        assert!(serde_json::from_str::<ActuatorVector>("[[1.0], 1, null]").is_err());
+    }
+}

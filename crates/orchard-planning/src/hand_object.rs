@@ -150,7 +150,7 @@ impl ProximityOracle for GeometryOracle<'_> {
     fn distance(&mut self, i: usize) -> f64 {
         self.proximity(i).distance()
     }
-    /// Exact below [`SELF_DISTANCE_EXACT_BELOW`] (and for two capsules or spheres); above it
+    /// Exact below `SELF_DISTANCE_EXACT_BELOW` (and for two capsules or spheres); above it
     /// possibly a lower bound ([`hand_distance_bound`]; the closing needs the distance only
     /// near contact).
     fn self_distance(&mut self, i: usize) -> f64 {

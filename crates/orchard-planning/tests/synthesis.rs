@@ -440,36 +440,17 @@ fn an_object_placed_into_the_open_hand_is_pushed_out_before_the_hand_closes() {
 
 /// A trial whose closing misses an expected contact is still analysed: `close_at` builds the
 /// problem from the contacts there are and reports the missing ones as `formation` (the
-/// plan's `insufficient_contact`), so that the stability tests decide whether they hold. The
-/// four-finger pinch with its fingers spread by 10 deg (the preshape before the approach
-/// criterion, docs/gestures.md): its ring pad grazes the fruit's side (approach cosine 0.01),
-/// and a 2 mm shift loses it.
+/// plan's `insufficient_contact`), so that the stability tests decide whether they hold.
 #[test]
 fn a_closing_that_misses_an_expected_contact_still_gives_the_problem_of_the_contacts_it_made() {
-    let model = orchard_hand();
-    let geometry = GeometryModel::from_hand(&model).unwrap();
-    let object = builtin_object("large_citrus_61").unwrap();
-    let text = GestureLibrary::builtin_toml();
-    let start = text.find("name = \"four_finger_pinch\"").unwrap();
-    let at = start + text[start..].find("index_ring_swing = 0.0").unwrap();
-    let spread = format!(
-        "{}index_ring_swing = 10.0{}",
-        &text[..at],
-        &text[at + "index_ring_swing = 0.0".len()..]
-    );
-    let lib = GestureLibrary::from_toml_str(&spread, "gestures.toml").unwrap();
-    let gesture = lib
-        .gesture("four_finger_pinch")
-        .unwrap()
-        .validate_for(&model)
-        .unwrap();
-    let target = orchard_planning::gesture_plan::plan_target(&gesture, &object).unwrap();
+    let (model, geometry, target, object) = closing_setup("four_finger_pinch", "large_citrus_61");
     let options = PlanOptions::default();
-    let p = plan_gesture(&model, &lib, "four_finger_pinch", &object, &options).unwrap();
+    let p = plan("four_finger_pinch", "large_citrus_61");
     assert!(p.status.is_stable(), "{}", p.status);
     let approach = p.approach_cosine.unwrap();
     assert!(approach < 0.1, "precondition: a grazing finger: {approach}");
-    // A shift of 2 mm along some axis loses the ring; find one.
+    // The ring pad touches the edge of the fruit: a shift of 2 mm away from it (+x_H, toward
+    // the index side, or along -z_H) loses it for some direction; find one.
     let mut found = None;
     for axis in 0..3 {
         for sign in [1.0, -1.0] {

@@ -17,7 +17,7 @@
 //! A contact whose margin drops to zero starts to slide (a contact that rests on its friction
 //! limit in the held grip, after sliding while the squeeze built up, is not watched: see
 //! the linear grip's `margins`). The grip is then re-solved in full, with Coulomb sliding,
-//! under the load of that moment ([`slide`]): the same judge as the grasp plan's
+//! under the load of that moment (`slide`): the same judge as the grasp plan's
 //! (`orchard_planning::squeeze`): when the re-solved grip holds and the object has moved at
 //! most `max_object_shift_m` and turned at most `max_object_turn_rad` from where the held grip
 //! put it, the contact has slid onto its friction limit and the object is still held (the loop
