@@ -392,3 +392,36 @@ fn table2_runs_nine_groups_with_rates_reasons_and_the_paper_side_by_side() {
             .join("\n")
     );
 }
+
+#[test]
+fn a_grip_pinned_where_its_servos_settled_carries_the_same_forces() {
+    // The held grip's servos settle at u_eq = first contact + deflection; the grip solved with
+    // the actuators held at u_eq (the instant after a slip, `HeldGrasp::solve_at`) is the same
+    // contact state: the forces agree to the pinned servos' give and the
+    // slip reset (0.03 % of a pad's limit).
+    let f = fixture();
+    let held = &f.held;
+    let all: Vec<usize> = (0..held.problem().contacts().len()).collect();
+    let u = held.reference();
+    let pinned = held
+        .solve_at(&all, [0.0; 6], u.as_slice(), held.grip().history())
+        .unwrap();
+    assert!(pinned.status.holds(), "{}", pinned.status);
+    let weight = held.mass() * 9.81;
+    for (a, b) in held.grip().contacts.iter().zip(&pinned.contacts) {
+        for k in 0..6 {
+            assert!(
+                (a.wrench[k] - b.wrench[k]).abs() < 1e-3 * weight,
+                "{} component {k}: {} vs {}",
+                a.name,
+                a.wrench[k],
+                b.wrench[k]
+            );
+        }
+    }
+    // A wrong number of positions is an error naming them.
+    let err = held
+        .solve_at(&all, [0.0; 6], &u.as_slice()[1..], held.grip().history())
+        .unwrap_err();
+    assert!(err.to_string().contains('u'), "{err}");
+}

@@ -17,7 +17,11 @@
 //! A contact whose margin drops to zero starts to slide (a contact that rests on its friction
 //! limit in the held grip, after sliding while the squeeze built up, is not watched: see
 //! the linear grip's `margins`). The grip is then re-solved in full, with Coulomb sliding,
-//! under the load of that moment (`slide`): the same judge as the grasp plan's
+//! under the load of that moment, with the actuators where the loop has put them (pinned:
+//! the object and its contacts settle much faster than the servos move; before, the re-solve
+//! found the equilibrium the servos would settle to, and a grip that held there could still
+//! be out of its cones at the servos' positions of that moment) and from the slip the grip
+//! had left (`slide`, `HeldGrasp::solve_at`): the same judge as the grasp plan's
 //! (`orchard_planning::squeeze`): when the re-solved grip holds and the object has moved at
 //! most `max_object_shift_m` and turned at most `max_object_turn_rad` from where the held grip
 //! put it, the contact has slid onto its friction limit and the object is still held (the loop
@@ -165,6 +169,48 @@ impl HeldGrasp {
         solve_grip(
             &self.problem,
             &self.command(extra_wrench),
+            &self.options.grip,
+            keep,
+            1.0,
+            Some(history),
+        )
+    }
+
+    /// The grip of the contacts `keep` under the extra wrench `extra_wrench` (O) with the
+    /// actuators held where they are, at `u` (rad; a servo as stiff as [`PINNED_STIFFNESS`]:
+    /// the object and its contacts settle much faster than the servos move), reached from
+    /// the earlier grip whose slip and state `history` gives.
+    pub fn solve_at(
+        &self,
+        keep: &[usize],
+        extra_wrench: [f64; 6],
+        u: &[f64],
+        history: &GripHistory,
+    ) -> Result<CompliantGrip, ExperimentError> {
+        if u.len() != self.first_contact.len() {
+            return Err(ExperimentError::invalid(
+                "u",
+                format!(
+                    "{} positions for {} actuators",
+                    u.len(),
+                    self.first_contact.len()
+                ),
+            ));
+        }
+        let command = GripCommand {
+            squeeze: u
+                .iter()
+                .zip(self.first_contact.as_slice())
+                .map(|(u, c)| u - c)
+                .collect(),
+            actuator_stiffness: vec![PINNED_STIFFNESS; u.len()],
+            feedforward_torque: None,
+            initial_penetration: Some(self.initial_penetration.clone()),
+            extra_wrench,
+        };
+        solve_grip(
+            &self.problem,
+            &command,
             &self.options.grip,
             keep,
             1.0,
@@ -451,9 +497,15 @@ pub(crate) fn leaving(grip: &LinearGrip) -> Vec<usize> {
 /// The most slides onto friction limits one hold or move may have; more count as a slip.
 pub const MAX_SLIDES: usize = 8;
 
+/// The stiffness of an actuator held where it is ([`HeldGrasp::solve_at`]), N m/rad: 10^6
+/// times the servos' 1 N m/rad, so that the grip's torques (at most the 0.15 N m stall
+/// torque) move it by at most 1.5e-7 rad, and a pad's force gives by about 1e-4 of itself
+/// (its Hertz stiffness through a 50 mm lever is some 10-100 N m/rad).
+pub const PINNED_STIFFNESS: f64 = 1e6;
+
 /// After the watched contacts `out` of `grip` left their cones at time `time_s` under the
 /// extra wrench `w_d` (O), the actuators at `u`: the grip re-solved with Coulomb sliding under
-/// that load (module docs, "Slip"). `Ok((grip, event))`: the contacts slid onto their friction
+/// that load with the actuators held at `u`, from `grip`'s slip (module docs, "Slip"). `Ok((grip, event))`: the contacts slid onto their friction
 /// limits and the object is still held; the new grip is linearised at `w_d` and evaluated at
 /// `(u, w_d)`, where no watched contact is out of its cone. `Err(why)`: the object slips.
 pub(crate) fn slide(
@@ -465,7 +517,7 @@ pub(crate) fn slide(
     w_d: &DVector<f64>,
 ) -> Result<Result<(LinearGrip, SlipEvent), String>, ExperimentError> {
     let extra: [f64; 6] = std::array::from_fn(|k| w_d[k]);
-    let new = held.solve_after(&grip.keep, extra, grip.grip.history())?;
+    let new = held.solve_at(&grip.keep, extra, u, grip.grip.history())?;
     if !new.status.holds() {
         return Ok(Err(format!(
             "re-solved with sliding, the grip {}",
@@ -481,8 +533,8 @@ pub(crate) fn slide(
             "the re-solved grip ({status}) does not restrain the object"
         )));
     };
-    // The servos are where the loop put them, not at the re-solved equilibrium: the new grip
-    // must hold there too.
+    // Solved at the servos' positions, so this is the solution itself (a check of the
+    // linearisation's start).
     lin.evaluate(u, w_d);
     let still = leaving(&lin);
     if !still.is_empty() {
