@@ -3,30 +3,41 @@
 //!
 //! For a point set `X` with hull `W` and support function `h(u) = max_{x in X} u . x`,
 //! `eps(W) = min_f b_f` (least facet offset; the radius of the largest origin-centred ball in
-//! `W` when the origin is inside, and then also `min_{|u| = 1} h(u)`). [`nearest_facet`] runs
-//! quickhull on `X` with two changes:
+//! `W` when the origin is inside, and then also `min_{|u| = 1} h(u)`). [`nearest_facet`] grows
+//! an inner polytope `P ⊂ W` (the hull of the initial simplex and the points inserted so far,
+//! built with the quickhull step of the full hull) as in the expanding polytope algorithm
+//! (EPA):
 //!
-//! 1. **nearest first, far facets left alone**: facets are processed in order of increasing
-//!    offset, and only while their offset is `<= U`, the least support value `h(u)` seen so
-//!    far over unit directions (the `2d` axis directions and every processed facet normal),
-//!    an upper bound of `eps(W)` whenever the origin is inside `W`;
-//! 2. **certificate (EPA-style)**: when no facet with offset `<= U` has outside points left,
-//!    the nearest facet `f` of the current polytope `P` (the hull of the points processed so
-//!    far, `P ⊂ W`) is checked with the support function: if `h(n_f) <= b_f + tolerance`, its
-//!    hyperplane supports `W`, so `eps(W) <= b_f = eps(P) <= eps(W)` and `b_f` is exact (to
-//!    the tolerance). Otherwise the support point (beyond `f`) is queued on `f` and the loop
-//!    goes on; every round inserts a new point, so it terminates.
+//! 1. **always the nearest facet**: a heap holds every alive facet of `P` whose offset was
+//!    `<= U + tolerance` when it was made, `U` being the least support value `h(u)` seen so
+//!    far over unit directions (the `2d` axis directions and every facet normal examined), an
+//!    upper bound of `eps(W)` whenever the origin is inside `W`. Since `P ⊂ W`,
+//!    `eps(P) <= eps(W) <= U` and `U` only decreases, so a nearest facet of `P` is always in
+//!    the heap and the first alive entry popped is one;
+//! 2. **certificate**: the popped facet `f` is checked with the support function: if
+//!    `h(n_f) <= b_f + tolerance`, its hyperplane supports `W`, so
+//!    `eps(W) <= b_f = eps(P) <= eps(W)` and `b_f` is exact (to the tolerance): the search
+//!    ends. Otherwise the support point (beyond `f` by `h(n_f) - b_f > tolerance`, the point
+//!    farthest beyond it) is the apex of a quickhull step on `f`, and the loop goes on; every
+//!    step inserts a new point, so it terminates.
+//!
+//! The support function alone decides which facet is refined and with which point, so no
+//! outside sets are kept (the points are not partitioned among the facets, which for many
+//! points cost more than the steps), and no facet farther than `eps(W)` is ever refined. An
+//! apex whose step round-off rejects (module docs of the crate, "Robustness") is deferred:
+//! its facet takes the farthest other point beyond it, or the deferred point again, a few
+//! times, before the search fails with [`HullError::Topology`] (and is rerun joggled).
 //!
 //! If some `h(u) <= tolerance`, the hyperplane `u . x = h(u)` has every point on its inner
 //! side and the origin is not strictly inside `W`: the search stops there
 //! ([`NearestFacet::separating`]).
 //!
 //! Cost: when `W` is "round" (points spread evenly around the origin) `P` must contain the
-//! ball of radius `eps(W)`, which takes most of the points, so the saving over the full hull
-//! is modest (for a 6-D cloud of 104 points, 13 groups of 8 on a sphere: about 95 of the
-//! points, 80 % of the facets). It is large when many points lie far from the origin
-//! relative to `eps(W)` (a 6-D cloud of 520 points of that kind, stretched along four axes:
-//! about 110 points, 20 % of the facets) and when the origin is outside (early exit).
+//! ball of radius `eps(W)`, which takes most of the points near that ball, so the saving over
+//! the full hull is modest for few points (the 6-D primitive wrenches of 13 point contacts on
+//! a sphere with 8-edge cones, 104 points: 80 of them inserted, 7,000 facets against the full
+//! hull's 10,000) and large for many (the same contacts as patches, 520 points: 96 inserted,
+//! 10,000 facets against 54,000); also when the origin is outside (early exit).
 
 use std::collections::BinaryHeap;
 use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
@@ -258,9 +269,10 @@ fn support_d<const D: usize>(pts: &[f64], u: &[f64]) -> (f64, usize) {
 }
 
 /// The search of [`nearest_facet`] on the working store (`facets` of the report is filled in
-/// by the caller). With `shared` (an upper bound of the answer over all cells, as `f64` bits,
-/// lowered by every cell), facets beyond it are not refined and the search stops, returning
-/// `true` (dropped) with a lower bound, once its nearest facet lies beyond it.
+/// by the caller; module docs for the algorithm and why it is exact). With `shared` (an upper
+/// bound of the answer over all cells, as `f64` bits, lowered by every cell), the search stops,
+/// returning `true` (dropped) with a lower bound of this cell's offset, once its nearest facet
+/// lies beyond that bound.
 fn nearest_d<const D: usize>(
     hull: &ConvexHull,
     arena: &mut Arena,
@@ -276,7 +288,7 @@ fn nearest_d<const D: usize>(
     let mut upper = f64::INFINITY;
     let mut upper_normal = vec![0.0; D];
     let mut apexes = 0;
-    let report = |offset: f64, normal: Vec<f64>, separating: bool, apexes: usize| {
+    let report = |offset: f64, normal: Vec<f64>, separating: bool, apexes: usize, dropped| {
         Ok((
             NearestFacet {
                 offset,
@@ -287,13 +299,9 @@ fn nearest_d<const D: usize>(
                 cells: 1,
                 tolerance: reported,
             },
-            false,
+            dropped,
         ))
     };
-    // The bound facets are refined against: this cell's, or the shared one (plus the
-    // tolerance, so that the cell holding the answer is never cut short by round-off) if lower.
-    let bound =
-        |upper: f64| shared.map_or(upper, |a| upper.min(f64::from_bits(a.load(Relaxed)) + tol));
     // Non-negative f64s order like their bit patterns.
     let publish = |upper: f64| {
         if let Some(a) = shared {
@@ -316,132 +324,127 @@ fn nearest_d<const D: usize>(
         }
     }
     if upper <= tol {
-        return report(upper, upper_normal, true, 0);
+        return report(upper, upper_normal, true, 0, false);
     }
+    // `done`: a vertex of the partial hull (the initial simplex's and every apex), or an apex
+    // whose step was rejected (`deferred` too, with the count of its rejections).
     let mut done = vec![true; n];
-    // Apexes whose step was rejected (`done` too, so that no facet picks them again until the
-    // certificate needs them), and how often.
     let mut deferred = vec![false; n];
     let mut retries = vec![0u8; n];
     for &i in candidates {
         done[i as usize] = false;
     }
-    let simplex_facets: Vec<u32> = (0..=D as u32).collect();
-    arena.assign_outside(pts, tol, candidates, &simplex_facets);
-    let mut heap: BinaryHeap<NearFacet> = simplex_facets
-        .iter()
-        .map(|&f| f as usize)
-        .filter(|&f| !arena.outside[f].is_empty())
+    // Every alive facet with offset <= upper + tol when it was made (module docs, 1).
+    let mut heap: BinaryHeap<NearFacet> = (0..=D)
         .map(|f| NearFacet(arena.offset(f), f))
         .collect();
     loop {
-        // Quickhull restricted to the facets with offset <= upper, nearest first.
-        while let Some(NearFacet(b, f0)) = heap.pop() {
-            if b > bound(upper) {
-                heap.push(NearFacet(b, f0));
-                break;
-            }
-            if !arena.alive(f0) || arena.offset(f0) != b {
-                // Dead, or a reused slot (its own entry was pushed when it was made).
-                continue;
-            }
-            arena.outside[f0].retain(|&i| !done[i as usize]);
-            if arena.outside[f0].is_empty() {
-                continue;
-            }
-            // Tighten the bound with the support value in this facet's normal direction.
-            let (h, s) = support_d::<D>(pts, arena.normal(f0));
-            if h < upper {
-                upper = h;
-                publish(upper);
-                upper_normal = arena.normal(f0).to_vec();
-                if upper <= tol {
-                    return report(upper, upper_normal, true, apexes);
-                }
-            }
-            // The apex: the support point (the farthest of all points beyond this facet,
-            // not only of its outside set), else the farthest outside point.
-            let apex = if done[s] || arena.dist_d::<D>(pts, f0, s) <= tol {
-                arena.farthest_outside::<D>(pts, f0)
-            } else {
-                s
-            };
-            done[apex] = true;
-            if arena.cone_apex::<D>(pts, interior, tol, f0, apex)? == Step::Rejected {
-                // Deferred: offered again if the certificate below meets it.
-                deferred[apex] = true;
-                retries[apex] += 1;
-                heap.push(NearFacet(b, f0));
-                continue;
-            }
-            deferred[apex] = false;
-            apexes += 1;
-            let visible = std::mem::take(&mut arena.visible);
-            for &v in &visible {
-                arena.kill(v as usize, |i| done[i as usize]);
-            }
-            arena.check_size()?;
-            // The search certifies its own answer; coplanar points need no later check.
-            arena.coplanar.clear();
-            arena.visible = visible;
-            arena.assign_orphans::<D>(pts, tol);
-            for &(nf, _, _) in &arena.new_facets {
-                let nf = nf as usize;
-                if !arena.outside[nf].is_empty() && arena.offset(nf) <= upper {
-                    heap.push(NearFacet(arena.offset(nf), nf));
-                }
+        let Some(NearFacet(b, f0)) = heap.pop() else {
+            // Only round-off could leave every facet beyond the bound: go on from the nearest.
+            let f = nearest_alive(arena);
+            heap.push(NearFacet(arena.offset(f), f));
+            continue;
+        };
+        if !arena.alive(f0) || arena.offset(f0) != b {
+            // Dead, or a reused slot (its own entry was pushed when it was made).
+            continue;
+        }
+        if let Some(a) = shared {
+            if b > f64::from_bits(a.load(Relaxed)) + tol {
+                // Another cell has a support value below this cell's nearest facet: this cell
+                // cannot hold the answer (its offset is at least b).
+                return report(b, arena.normal(f0).to_vec(), false, apexes, true);
             }
         }
-        // Certify the nearest facet with the support function (module docs, 2).
-        let mut best = (usize::MAX, f64::INFINITY);
-        for f in 0..arena.slots() {
-            if arena.alive(f) && arena.offset(f) < best.1 {
-                best = (f, arena.offset(f));
-            }
-        }
-        let (f, b) = best;
-        let (h, s) = support_d::<D>(pts, arena.normal(f));
+        let (h, s) = support_d::<D>(pts, arena.normal(f0));
         if h < upper {
             upper = h;
             publish(upper);
-            upper_normal = arena.normal(f).to_vec();
-        }
-        if upper <= tol {
-            return report(upper, upper_normal, true, apexes);
+            upper_normal = arena.normal(f0).to_vec();
+            if upper <= tol {
+                return report(upper, upper_normal, true, apexes, false);
+            }
         }
         if h <= b + tol {
-            return report(b, arena.normal(f).to_vec(), b <= tol, apexes);
-        }
-        if done[s] {
-            if !deferred[s] {
-                // A vertex of the partial hull beyond one of its facets.
-                return Err(topology("the partial hull is not convex"));
+            if b > upper + tol {
+                // Round-off only: a facet left out of the heap could be nearer; if so, take it.
+                let f = nearest_alive(arena);
+                if arena.offset(f) < b {
+                    heap.push(NearFacet(b, f0));
+                    heap.push(NearFacet(arena.offset(f), f));
+                    continue;
+                }
             }
-            if retries[s] as usize > MAX_DEFER_ROUNDS {
-                return Err(topology(
-                    "no convex cone for a point outside the hull (round-off near coplanar facets)",
-                ));
-            }
-            done[s] = false;
-            deferred[s] = false;
+            // The nearest facet of the partial hull supports the whole set (module docs, 2).
+            return report(b, arena.normal(f0).to_vec(), b <= tol, apexes, false);
         }
-        if shared.is_some() && b > bound(upper) {
-            // Another cell has a support value below this cell's inner polytope: this cell
-            // cannot hold the answer.
-            return Ok((
-                NearestFacet {
-                    offset: b,
-                    normal: arena.normal(f).to_vec(),
-                    separating: false,
-                    facets: 0,
-                    apexes,
-                    cells: 1,
-                    tolerance: reported,
-                },
-                true,
+        // The apex: the support point, beyond f0 by h - b > tol.
+        let apex = if !done[s] {
+            s
+        } else if !deferred[s] {
+            // A vertex of the partial hull beyond one of its facets.
+            return Err(topology("the partial hull is not convex"));
+        } else if let Some(i) = farthest_beyond::<D>(arena, pts, f0, tol, &done) {
+            i
+        } else if retries[s] as usize <= MAX_DEFER_ROUNDS {
+            // Only deferred points are beyond f0: offer the support point again.
+            s
+        } else {
+            return Err(topology(
+                "no convex cone for a point outside the hull (round-off near coplanar facets)",
             ));
+        };
+        done[apex] = true;
+        if arena.cone_apex::<D>(pts, interior, tol, f0, apex)? == Step::Rejected {
+            deferred[apex] = true;
+            retries[apex] = retries[apex].saturating_add(1);
+            heap.push(NearFacet(b, f0));
+            continue;
         }
-        arena.outside[f].push(s as u32);
-        heap.push(NearFacet(b, f));
+        deferred[apex] = false;
+        apexes += 1;
+        let visible = std::mem::take(&mut arena.visible);
+        for &v in &visible {
+            arena.kill(v as usize, |_| true);
+        }
+        arena.visible = visible;
+        arena.check_size()?;
+        for &(nf, _, _) in &arena.new_facets {
+            let nf = nf as usize;
+            if arena.offset(nf) <= upper + tol {
+                heap.push(NearFacet(arena.offset(nf), nf));
+            }
+        }
     }
+}
+
+/// The alive facet of least offset (a full scan).
+fn nearest_alive(arena: &Arena) -> usize {
+    let mut best = (usize::MAX, f64::INFINITY);
+    for f in 0..arena.slots() {
+        if arena.alive(f) && arena.offset(f) < best.1 {
+            best = (f, arena.offset(f));
+        }
+    }
+    best.0
+}
+
+/// The point not yet `done` farthest beyond facet `f`, if one is beyond it by more than `tol`.
+fn farthest_beyond<const D: usize>(
+    arena: &Arena,
+    pts: &[f64],
+    f: usize,
+    tol: f64,
+    done: &[bool],
+) -> Option<usize> {
+    let mut best = (None, tol);
+    for (i, &d) in done.iter().enumerate() {
+        if !d {
+            let h = arena.dist_d::<D>(pts, f, i);
+            if h > best.1 {
+                best = (Some(i), h);
+            }
+        }
+    }
+    best.0
 }
