@@ -606,6 +606,152 @@ fn fast_epsilon_equals_full_hull_epsilon_on_random_grasps() {
     );
 }
 
+/// `n` contacts drawn uniformly on a 61 mm citrus within `max_polar` of the palm direction
+/// `-z` (`PI`: anywhere), inward normals, all of one model (the grasps of the `quality`
+/// benchmark's random and enveloping sets).
+fn citrus_grasp(
+    rng: &mut ChaCha8Rng,
+    n: usize,
+    max_polar: f64,
+    model: ContactModel,
+) -> Vec<Contact> {
+    (0..n)
+        .map(|_| {
+            let c = 1.0 - rng.random_range(0.0..1.0) * (1.0 - max_polar.cos());
+            let s = (1.0 - c * c).sqrt();
+            let a = rng.random_range(0.0..std::f64::consts::TAU);
+            let d = Vector3::new(s * a.cos(), s * a.sin(), -c);
+            Contact::new(Point3::from(d * 0.0305), -d, model).unwrap()
+        })
+        .collect()
+}
+
+/// The absolute tolerance of the L1 hull of a grasp's primitive wrenches (8-edge cones).
+fn hull_tolerance(contacts: &[Contact]) -> f64 {
+    let prim = primitive_wrenches(contacts, Point3::origin(), 8, None).unwrap();
+    ConvexHull::new(&prim.wrenches).unwrap().tolerance()
+}
+
+/// The nearest-facet search (the expanding polytope of `orchard_hull::nearest_facet`, whole
+/// and split into 2 and 4 direction cells) gives the full hull's epsilon_l1 for every contact
+/// model, the patch's four-fold product wrench sets included (also with a rolling square a
+/// thousandth of the patch, whose four corners nearly coincide): the benchmark's lattice of 13
+/// contacts, random
+/// grasps of 3 to 13 contacts anywhere on a citrus, within 120 degrees of one side (often not
+/// force closure) and within 60 degrees (rarely), and a pinch at the centre of mass
+/// (degenerate for point contacts). Same status always; under force closure the same
+/// epsilon_l1 to 1e-9 relative (or to the hull's absolute tolerance, which both paths are
+/// exact to, for an epsilon as small as the little rolling's pinch: 5e-6 N per N), and
+/// otherwise 0 with the same signed distance.
+#[test]
+fn nearest_facet_epsilon_equals_the_full_hull_epsilon_for_every_contact_model() {
+    let models = [
+        ("point", point(0.4)),
+        (
+            "soft",
+            ContactModel::Soft {
+                mu: 0.4,
+                e_n: 0.004,
+            },
+        ),
+        (
+            "patch",
+            ContactModel::Patch {
+                mu: 0.4,
+                e_n: 0.004,
+                a: 0.005,
+                rolling_factor: 1.0,
+            },
+        ),
+        (
+            "patch, low friction",
+            ContactModel::Patch {
+                mu: 0.15,
+                e_n: 0.002,
+                a: 0.008,
+                rolling_factor: 0.5,
+            },
+        ),
+        (
+            "patch, little rolling",
+            ContactModel::Patch {
+                mu: 0.4,
+                e_n: 0.004,
+                a: 0.005,
+                rolling_factor: 1e-3,
+            },
+        ),
+    ];
+    let full_opts = QualityOptions {
+        compute_linf: false,
+        ..Default::default()
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(2026);
+    for (name, model) in models {
+        let mut grasps = vec![
+            spread(13, model, 1),
+            spread(13, model, 2),
+            vec![
+                Contact::new(Point3::origin(), Vector3::z(), model).unwrap(),
+                Contact::new(Point3::origin(), -Vector3::z(), model).unwrap(),
+            ],
+        ];
+        for polar in [180f64, 120.0, 60.0] {
+            for _ in 0..4 {
+                let n = rng.random_range(3..=13);
+                grasps.push(citrus_grasp(&mut rng, n, polar.to_radians(), model));
+            }
+        }
+        let (mut closure, mut open) = (0, 0);
+        for (g, contacts) in grasps.iter().enumerate() {
+            let full = grasp_quality(contacts, Point3::origin(), &full_opts).unwrap();
+            for split in 0..3 {
+                let fast_opts = QualityOptions {
+                    compute_volume: false,
+                    epsilon_split: Some(split),
+                    ..full_opts
+                };
+                let fast = grasp_quality(contacts, Point3::origin(), &fast_opts).unwrap();
+                let what = format!("{name}, grasp {g}, split {split}");
+                assert_eq!(fast.status, full.status, "{what}");
+                match full.status {
+                    QualityStatus::ForceClosure => {
+                        // Exact to the hull tolerance (absolute): 1e-9 relative unless the
+                        // epsilon is within a few thousand tolerances of 0.
+                        let tol = hull_tolerance(contacts);
+                        assert!(
+                            close(fast.epsilon_l1, full.epsilon_l1, 1e-9)
+                                || (fast.epsilon_l1 - full.epsilon_l1).abs() <= tol,
+                            "{what}: {} vs {} (tolerance {tol:e})",
+                            fast.epsilon_l1,
+                            full.epsilon_l1
+                        );
+                        closure += 1;
+                    }
+                    QualityStatus::NotForceClosure => {
+                        assert_eq!(fast.epsilon_l1, 0.0, "{what}");
+                        // The same distance program on both paths (None: not solved to full
+                        // accuracy, as for the nearly coinciding rolling corners).
+                        match (fast.signed_distance_l1, full.signed_distance_l1) {
+                            (Some(a), Some(b)) => {
+                                assert!(a <= 0.0 && (a - b).abs() < 1e-12, "{what}: {a} vs {b}")
+                            }
+                            (a, b) => assert_eq!(a, b, "{what}"),
+                        }
+                        open += 1;
+                    }
+                    QualityStatus::Degenerate { .. } => assert_eq!(fast.epsilon_l1, 0.0),
+                    QualityStatus::OutOfRange { .. } => panic!("{what}: out of range"),
+                }
+            }
+        }
+        assert!(
+            closure >= 15 && open >= 6,
+            "{name}: {closure} closure, {open} open"
+        );
+    }
+}
+
 /// Both paths seed the L-infinity refinement (full hull or partial hull): the exact
 /// L-infinity epsilon must not depend on which.
 #[test]

@@ -103,6 +103,9 @@ pub(super) struct Arena {
     /// step's).
     ridges: Vec<RidgeEntry>,
     ridge_gen: u32,
+    /// Per point index: a fixed pseudo-random 64-bit value (`splitmix64` of the index), whose
+    /// sums key the ridges in [`Self::link_by_ridge_sums`]; grown on demand, kept in the pool.
+    vertex_hash: Vec<u64>,
     /// Link new facets by the ridge walk only (tests compare the two ways).
     pub(super) force_walk: bool,
     /// When on, every facet made is also recorded in `log` (for callers that keep their own
@@ -112,12 +115,24 @@ pub(super) struct Arena {
     /// Tests: reject every step, as if round-off defeated every repair.
     #[cfg(test)]
     reject_all: bool,
+    /// Tests: visibility attempts still to reject ([`REJECT_FIRST_ATTEMPTS`]).
+    #[cfg(test)]
+    reject_first: usize,
+    /// Tests: every vertex hashes alike, so that every ridge-sum pass collides and the exact
+    /// table relinks the step.
+    #[cfg(test)]
+    colliding_hashes: bool,
 }
 
 #[cfg(test)]
 thread_local! {
     /// Tests: the next store taken on this thread rejects every step.
     pub(super) static REJECT_NEXT_STORE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    /// Tests: the next store taken on this thread rejects this many visibility attempts
+    /// ([`Arena::cone_apex`] makes two per step) before accepting any.
+    pub(super) static REJECT_FIRST_ATTEMPTS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    /// Tests: the next store taken on this thread hashes every vertex alike.
+    pub(super) static COLLIDE_NEXT_STORE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
 /// A ridge shared by two new facets of a step: `key` packs its vertices other than the apex,
@@ -129,6 +144,45 @@ struct RidgeEntry {
     key: u64,
     first: u32,
     meta: u32,
+}
+
+/// The hyperplane through `verts` by a Householder QR of their edges, its normal written to
+/// `normal` and oriented away from `interior`; returns its offset (the mean over the vertices).
+#[cold]
+#[inline(never)]
+fn qr_hyperplane<const D: usize>(
+    pts: &[f64],
+    interior: &[f64],
+    verts: &[u32; D],
+    normal: &mut [f64; D],
+) -> f64 {
+    let mut buf = [0.0_f64; MAX_DIM * MAX_DIM];
+    for (r, &v) in verts.iter().enumerate() {
+        let v = v as usize;
+        buf[r * D..(r + 1) * D].copy_from_slice(&pts[v * D..(v + 1) * D]);
+    }
+    let mut n = [0.0_f64; MAX_DIM];
+    hyperplane_normal(D, &buf, &mut n);
+    normal.copy_from_slice(&n[..D]);
+    let mut offset = 0.0;
+    for &v in verts {
+        let v = v as usize;
+        offset += dot(normal, &pts[v * D..(v + 1) * D]);
+    }
+    offset /= D as f64;
+    if dot(normal, interior) > offset {
+        normal.iter_mut().for_each(|x| *x = -*x);
+        offset = -offset;
+    }
+    offset
+}
+
+/// splitmix64 (Steele, Lea & Flood 2014) of `i`: a fixed pseudo-random value per index.
+fn splitmix64(i: u64) -> u64 {
+    let mut z = i.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
 }
 
 /// Bits per vertex field of a ridge key for `n` points, if `d - 2` fields fit 64 bits.
@@ -170,6 +224,8 @@ impl Arena {
         #[cfg(test)]
         {
             a.reject_all = REJECT_NEXT_STORE.with(|c| c.replace(false));
+            a.reject_first = REJECT_FIRST_ATTEMPTS.with(|c| c.replace(0));
+            a.colliding_hashes = COLLIDE_NEXT_STORE.with(|c| c.replace(false));
         }
         // The cleared outside lists stay, beyond the (now zero) slot count, for new slots.
         a
@@ -298,6 +354,7 @@ impl Arena {
     /// interior stays beneath; checked against `interior` when `d_g > 0`), used when `d_v > 0`
     /// unless `n_v` and `n_g` are nearly parallel. Otherwise, and without a hint, the normal is
     /// a Householder QR of the vertices, oriented away from `interior`.
+    #[inline]
     pub(super) fn push_facet<const D: usize>(
         &mut self,
         pts: &[f64],
@@ -317,7 +374,9 @@ impl Arena {
             let len = len2.sqrt();
             if len > 1e-4 * (dv + dg.abs()) {
                 let apex = verts[s] as usize;
-                let x = &pts[apex * D..(apex + 1) * D];
+                let x: &[f64; D] = pts[apex * D..(apex + 1) * D]
+                    .try_into()
+                    .expect("D point coordinates");
                 let mut b = 0.0;
                 let inv = 1.0 / len;
                 for k in 0..D {
@@ -334,45 +393,18 @@ impl Arena {
             }
         }
         if offset.is_nan() {
-            let mut buf = [0.0_f64; MAX_DIM * MAX_DIM];
-            for (r, &v) in verts.iter().enumerate() {
-                let v = v as usize;
-                buf[r * D..(r + 1) * D].copy_from_slice(&pts[v * D..(v + 1) * D]);
-            }
-            let mut n = [0.0_f64; MAX_DIM];
-            hyperplane_normal(D, &buf, &mut n);
-            normal.copy_from_slice(&n[..D]);
-            offset = 0.0;
-            for &v in verts {
-                let v = v as usize;
-                offset += dot(&normal, &pts[v * D..(v + 1) * D]);
-            }
-            offset /= D as f64;
-            if dot(&normal, interior) > offset {
-                normal.iter_mut().for_each(|x| *x = -*x);
-                offset = -offset;
-            }
+            offset = qr_hyperplane::<D>(pts, interior, verts, &mut normal);
         }
         self.created += 1;
         self.alive += 1;
         let (si, sr) = (int_stride(D), real_stride(D));
         let id = match self.free.pop() {
             Some(id) => id as usize,
-            None => {
-                let id = self.slots();
-                self.int.resize((id + 1) * si, NONE);
-                self.real.resize((id + 1) * sr, 0.0);
-                self.marks.push(0);
-                self.live.push(true);
-                if self.outside.len() <= id {
-                    self.outside.push(Vec::new());
-                }
-                id
-            }
+            None => self.new_slot::<D>(),
         };
         let rec = &mut self.int[id * si..(id + 1) * si];
         rec[..D].copy_from_slice(verts);
-        rec[D..3 * D].fill(NONE);
+        rec[D..].fill(NONE);
         self.marks[id] = 0;
         self.live[id] = true;
         let rr = &mut self.real[id * sr..(id + 1) * sr];
@@ -385,6 +417,21 @@ impl Arena {
         // Killed facets' lists were drained and `take` clears the pooled ones.
         debug_assert!(self.outside[id].is_empty());
         id as u32
+    }
+
+    /// A new slot at the end of the store (for [`Self::push_facet`] when none is free).
+    #[cold]
+    #[inline(never)]
+    fn new_slot<const D: usize>(&mut self) -> usize {
+        let id = self.slots();
+        self.int.resize((id + 1) * int_stride(D), NONE);
+        self.real.resize((id + 1) * real_stride(D), 0.0);
+        self.marks.push(0);
+        self.live.push(true);
+        if self.outside.len() <= id {
+            self.outside.push(Vec::new());
+        }
+        id
     }
 
     /// Appends a facet with known neighbours, normal and offset (rebuilding a store from a
@@ -404,6 +451,16 @@ impl Arena {
             self.outside.push(Vec::new());
         }
         self.outside[id].clear();
+    }
+
+    /// Kills facet `f` (its slot becomes reusable), which has no outside points (the
+    /// nearest-facet search keeps none).
+    #[inline]
+    pub(super) fn kill_bare(&mut self, f: usize) {
+        debug_assert!(self.outside[f].is_empty());
+        self.live[f] = false;
+        self.alive -= 1;
+        self.free.push(f as u32);
     }
 
     /// Kills facet `f` (its slot becomes reusable) and moves its outside points, other than
@@ -530,6 +587,11 @@ impl Arena {
         if self.reject_all {
             return Ok(false);
         }
+        #[cfg(test)]
+        if self.reject_first > 0 {
+            self.reject_first -= 1;
+            return Ok(false);
+        }
         // Marks: `2 stamp + 1` visible in this step, `2 stamp` seen and hidden.
         if self.stamp >= (u32::MAX >> 1) - 1 {
             self.marks.fill(0);
@@ -620,6 +682,9 @@ impl Arena {
     ) {
         let stamp = self.stamp;
         let (seen, vis) = (stamp << 1, (stamp << 1) | 1);
+        let x: &[f64; D] = pts[apex * D..(apex + 1) * D]
+            .try_into()
+            .expect("D point coordinates");
         while k < self.visible.len() {
             let v = self.visible[k] as usize;
             k += 1;
@@ -628,8 +693,14 @@ impl Arena {
                 if self.mark::<D>(g) >> 1 == stamp {
                     continue;
                 }
-                let h = self.dist_d::<D>(pts, g, apex);
-                self.set_apex_dist(g, h);
+                // The apex's distance above g (as `dist_d`), kept in g's record.
+                let rec: &mut [f64] = &mut self.real[g * real_stride(D)..(g + 1) * real_stride(D)];
+                let mut s = 0.0;
+                for j in 0..D {
+                    s += rec[j] * x[j];
+                }
+                let h = s - rec[D];
+                rec[D + 1] = h;
                 if h > threshold {
                     self.set_mark::<D>(g, vis);
                     self.visible.push(g as u32);
@@ -686,13 +757,119 @@ impl Arena {
                 self.new_facets.push((nf, v as u32, s as u32));
             }
         }
+        let clear = self.ambiguous.is_empty();
+        if D < 3 || self.slots() >= (1 << 29) || self.force_walk {
+            return Ok((self.link_by_walk::<D>()?, clear));
+        }
+        if self.link_by_ridge_sums::<D>(pts.len() / D) {
+            return Ok((true, clear));
+        }
+        // Two ridges' sums collided (or the horizon is not a sphere): relink exactly.
+        self.unlink_new_facets::<D>();
         if let Some(bits) = ridge_key_bits(pts.len() / D, D) {
-            if self.slots() < (1 << 29) && !self.force_walk {
-                let linked = self.link_by_ridge_table::<D>(bits);
-                return Ok((linked, self.ambiguous.is_empty()));
+            return Ok((self.link_by_ridge_table::<D>(bits), clear));
+        }
+        Ok((self.link_by_walk::<D>()?, clear))
+    }
+
+    /// Clears the links of the new facets across their ridges through the apex (before a
+    /// second linking pass; the horizon ridges keep their hidden neighbours).
+    fn unlink_new_facets<const D: usize>(&mut self) {
+        for k in 0..self.new_facets.len() {
+            let (nf, _, s) = self.new_facets[k];
+            for t in 0..D {
+                if t != s as usize {
+                    self.set_neigh::<D>(nf as usize, t, NONE);
+                }
             }
         }
-        Ok((self.link_by_walk::<D>()?, self.ambiguous.is_empty()))
+    }
+
+    /// [`Self::link_by_ridge_table`] keyed on the sum (mod 2^64) of the ridge's `d - 2`
+    /// non-apex vertices' fixed pseudo-random values ([`Self::vertex_hash`]): the keys of a
+    /// new facet's `d - 1` ridges are its horizon vertices' total less one term each, with no
+    /// sorting or packing. Equal keys of different ridges are not ruled out, but always seen:
+    /// every ridge is looked up exactly twice, so two ridges on one key make a third lookup
+    /// meet an entry already matched, and the pass fails; then (as for a horizon that is not a
+    /// sphere) the caller relinks the step with the exact keys. `true`: every ridge met its
+    /// partner and no entry was met a third time.
+    fn link_by_ridge_sums<const D: usize>(&mut self, n: usize) -> bool {
+        if self.vertex_hash.len() < n {
+            let from = self.vertex_hash.len() as u64;
+            self.vertex_hash.extend((from..n as u64).map(splitmix64));
+        }
+        let per = D - 1;
+        let lookups = self.new_facets.len() * per;
+        let cap = (lookups + 2).next_power_of_two().max(16);
+        if self.ridges.len() < cap {
+            self.ridges.resize(cap, RidgeEntry::default());
+        }
+        let mask = cap - 1;
+        let shift = 64 - mask.count_ones();
+        self.ridge_gen += 1;
+        if self.ridge_gen >= 1 << 30 {
+            self.ridges.iter_mut().for_each(|e| e.meta = 0);
+            self.ridge_gen = 1;
+        }
+        let gen = self.ridge_gen;
+        let table = &mut self.ridges[..cap];
+        let int = &mut self.int;
+        let hashes = &self.vertex_hash[..n];
+        #[cfg(test)]
+        let colliding = self.colliding_hashes;
+        let mut matched = 0usize;
+        let mut bad = false;
+        for &(f1, _, s) in &self.new_facets {
+            let (f1, s) = (f1 as usize, s as usize);
+            let base = f1 * int_stride(D);
+            let fv: [u32; D] = int[base..base + D].try_into().expect("D vertex slots");
+            let mut hv = [0u64; D];
+            let mut total = 0u64;
+            for (t, &x) in fv.iter().enumerate() {
+                hv[t] = hashes[x as usize];
+                #[cfg(test)]
+                if colliding {
+                    hv[t] = 1;
+                }
+                total = total.wrapping_add(hv[t]);
+            }
+            // The apex's term out: the horizon ridge's vertices.
+            total = total.wrapping_sub(hv[s]);
+            for t in 0..D {
+                if t == s {
+                    continue;
+                }
+                let key = total.wrapping_sub(hv[t]);
+                let code = ((f1 as u32) << 3) | t as u32;
+                let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift) as usize;
+                loop {
+                    let e = &mut table[h & mask];
+                    if e.meta >> 2 != gen {
+                        *e = RidgeEntry {
+                            key,
+                            first: code,
+                            meta: (gen << 2) | 1,
+                        };
+                        break;
+                    }
+                    if e.key == key {
+                        if e.meta & 3 == 1 {
+                            let other = e.first;
+                            e.meta = (gen << 2) | 2;
+                            matched += 1;
+                            int[base + D + t] = other >> 3;
+                            int[(other >> 3) as usize * int_stride(D) + D + (other & 7) as usize] =
+                                code >> 3;
+                        } else {
+                            bad = true;
+                        }
+                        break;
+                    }
+                    h += 1;
+                }
+            }
+        }
+        !bad && 2 * matched == lookups
     }
 
     /// Links the new facets to each other: the neighbour of new facet F1 (from visible v,

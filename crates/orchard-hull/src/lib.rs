@@ -18,7 +18,10 @@
 //! - a new facet's normal comes from its two parent facets in `O(d)` (it lies in the span of the
 //!   visible and hidden facets' normals around the horizon ridge), falling back to a Householder
 //!   QR when those are nearly parallel; new facets are linked to each other through a table of
-//!   their ridges (or, for very large point sets, by walking around their shared (d-3)-faces);
+//!   their ridges, keyed on sums of fixed pseudo-random values of the ridge's vertices (two
+//!   ridges on one sum are always detected, and the step is then relinked with exact keys: the
+//!   packed sorted vertex indices, or, for very large point sets, a walk around the shared
+//!   (d-3)-faces);
 //! - the inner loops are monomorphised on the dimension (2..=8);
 //! - during construction each facet is one record in a working store, dead facets' slots are
 //!   reused, and the store's buffers are kept per thread between builds, so a batch of hulls

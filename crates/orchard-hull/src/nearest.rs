@@ -252,17 +252,39 @@ fn nearest_cell(
     })
 }
 
-/// Support value `max_x u . x` over the points (flat, `D` per point), and a maximising point.
+/// Support value `max_x u . x` over the points (flat, `D` per point), and a maximising point
+/// (the first one on ties). Four points at a time, each point's products summed in order as
+/// one at a time would, so that the four sums run side by side.
 fn support_d<const D: usize>(pts: &[f64], u: &[f64]) -> (f64, usize) {
     let u: &[f64; D] = u.try_into().expect("D direction entries");
-    let mut best = (f64::NEG_INFINITY, 0);
-    for (i, x) in pts.chunks_exact(D).enumerate() {
+    let dot = |x: &[f64]| {
         let mut s = 0.0;
         for k in 0..D {
             s += u[k] * x[k];
         }
+        s
+    };
+    let mut best = (f64::NEG_INFINITY, 0);
+    let blocks = pts.chunks_exact(4 * D);
+    let rest = blocks.remainder();
+    for (b, x) in blocks.enumerate() {
+        let s = [
+            dot(&x[..D]),
+            dot(&x[D..2 * D]),
+            dot(&x[2 * D..3 * D]),
+            dot(&x[3 * D..]),
+        ];
+        for (j, &s) in s.iter().enumerate() {
+            if s > best.0 {
+                best = (s, 4 * b + j);
+            }
+        }
+    }
+    let first = (pts.len() - rest.len()) / D;
+    for (i, x) in rest.chunks_exact(D).enumerate() {
+        let s = dot(x);
         if s > best.0 {
-            best = (s, i);
+            best = (s, first + i);
         }
     }
     best
@@ -335,9 +357,7 @@ fn nearest_d<const D: usize>(
         done[i as usize] = false;
     }
     // Every alive facet with offset <= upper + tol when it was made (module docs, 1).
-    let mut heap: BinaryHeap<NearFacet> = (0..=D)
-        .map(|f| NearFacet(arena.offset(f), f))
-        .collect();
+    let mut heap: BinaryHeap<NearFacet> = (0..=D).map(|f| NearFacet(arena.offset(f), f)).collect();
     loop {
         let Some(NearFacet(b, f0)) = heap.pop() else {
             // Only round-off could leave every facet beyond the bound: go on from the nearest.
@@ -405,7 +425,7 @@ fn nearest_d<const D: usize>(
         apexes += 1;
         let visible = std::mem::take(&mut arena.visible);
         for &v in &visible {
-            arena.kill(v as usize, |_| true);
+            arena.kill_bare(v as usize);
         }
         arena.visible = visible;
         arena.check_size()?;

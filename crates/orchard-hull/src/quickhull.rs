@@ -364,18 +364,15 @@ pub(super) fn initial_simplex(d: usize, pts: &[f64], tol: f64) -> Result<Vec<usi
     push_dir(&mut basis, i1);
     while chosen.len() < d + 1 {
         let b = basis[basis.len() - 1];
-        let (mut best, mut best_dist) = (usize::MAX, -1.0);
-        for (i, r) in res.chunks_exact_mut(d).enumerate() {
-            let c = dot(r, &b[..d]);
-            for k in 0..d {
-                r[k] -= c * b[k];
-            }
-            let dist = dot(r, r).sqrt();
-            if dist > best_dist {
-                best_dist = dist;
-                best = i;
-            }
-        }
+        let (best, best_dist) = match d {
+            2 => residual_round::<2>(&mut res, &b),
+            3 => residual_round::<3>(&mut res, &b),
+            4 => residual_round::<4>(&mut res, &b),
+            5 => residual_round::<5>(&mut res, &b),
+            6 => residual_round::<6>(&mut res, &b),
+            7 => residual_round::<7>(&mut res, &b),
+            _ => residual_round::<8>(&mut res, &b),
+        };
         if best_dist <= tol {
             return Err(HullError::Degenerate {
                 rank: chosen.len() - 1,
@@ -385,6 +382,27 @@ pub(super) fn initial_simplex(d: usize, pts: &[f64], tol: f64) -> Result<Vec<usi
         push_dir(&mut basis, best);
     }
     Ok(chosen)
+}
+
+/// One round of [`initial_simplex`]: projects the basis direction `b` out of every residual
+/// (flat, `D` per point) and returns the point of largest residual and that residual's length
+/// (the first one on ties; `(usize::MAX, -1)` for no points).
+fn residual_round<const D: usize>(res: &mut [f64], b: &[f64; MAX_DIM]) -> (usize, f64) {
+    let b: &[f64; D] = b[..D].try_into().expect("D basis entries");
+    let (mut best, mut best_dist) = (usize::MAX, -1.0);
+    for (i, r) in res.chunks_exact_mut(D).enumerate() {
+        let r: &mut [f64; D] = r.try_into().expect("D residual entries");
+        let c = dot(r, b);
+        for k in 0..D {
+            r[k] -= c * b[k];
+        }
+        let dist = dot(r, r).sqrt();
+        if dist > best_dist {
+            best_dist = dist;
+            best = i;
+        }
+    }
+    (best, best_dist)
 }
 
 impl ConvexHull {
@@ -844,6 +862,47 @@ mod tests {
         assert!(near.tolerance > exact.tolerance);
         assert_eq!(near.separating, exact.separating);
         assert!((near.offset - exact.offset).abs() <= near.tolerance);
+    }
+
+    /// Steps rejected by round-off (here the first few, every repair included) only defer
+    /// their apexes: the nearest-facet search offers each again, or takes the next point, and
+    /// ends with the exact answer, without a joggle.
+    #[test]
+    fn a_nearest_facet_search_defers_rejected_apexes_and_stays_exact() {
+        for (d, n, seed) in [(4, 60, 11), (5, 70, 4), (6, 90, 12)] {
+            let pts = cloud(n, d, seed);
+            let options = HullOptions::default();
+            let (exact, _) = crate::nearest_facet(&pts, &options).unwrap();
+            for rejected in [1, 2, 5, 9] {
+                super::super::arena::REJECT_FIRST_ATTEMPTS.with(|c| c.set(2 * rejected));
+                let (near, part) = crate::nearest_facet(&pts, &options).unwrap();
+                assert_eq!(part.joggle(), 0.0, "{d}-D, {rejected} rejected");
+                assert_eq!(near.separating, exact.separating);
+                assert!(
+                    (near.offset - exact.offset).abs() <= 1e-12,
+                    "{d}-D, {rejected} rejected: {} vs {}",
+                    near.offset,
+                    exact.offset
+                );
+            }
+        }
+    }
+
+    /// Two ridges whose vertex-value sums collide make the fast linking pass fail; the step is
+    /// then relinked with the exact keys, and the hull is the one the ridge walk links (here
+    /// every vertex has the same value, so every step collides).
+    #[test]
+    fn colliding_ridge_sums_are_relinked_with_the_exact_keys() {
+        for (d, n, seed) in [(3, 80, 1), (4, 60, 2), (6, 40, 3)] {
+            let pts = cloud(n, d, seed);
+            let opts = HullOptions::default();
+            let walk = build_linking(&pts, &opts, true).unwrap();
+            super::super::arena::COLLIDE_NEXT_STORE.with(|c| c.set(true));
+            let collided = build_linking(&pts, &opts, false).unwrap();
+            assert_eq!(collided.joggle(), 0.0);
+            assert_eq!(signature(&collided), signature(&walk), "{d}-D");
+            assert_eq!(collided.facets_created(), walk.facets_created());
+        }
     }
 
     /// The same for an insertion between [`ConvexHull::begin_updates`] and
