@@ -424,8 +424,10 @@ impl Arena {
     #[inline(never)]
     fn new_slot<const D: usize>(&mut self) -> usize {
         let id = self.slots();
-        self.int.resize((id + 1) * int_stride(D), NONE);
-        self.real.resize((id + 1) * real_stride(D), 0.0);
+        self.int
+            .extend_from_slice(&[NONE; int_stride(MAX_DIM)][..int_stride(D)]);
+        self.real
+            .extend_from_slice(&[0.0; real_stride(MAX_DIM)][..real_stride(D)]);
         self.marks.push(0);
         self.live.push(true);
         if self.outside.len() <= id {
