@@ -7,7 +7,8 @@
 //!   across the ridge opposite `vertices[i]`) and the `d` new facets built on the facet's
 //!   ridges in the current step;
 //! - `real` (`f64`, stride `d + 2`): the outward unit normal, the offset and the current apex's
-//!   distance above the facet;
+//!   distance above the facet, the records starting on a 64-byte boundary (a 6-D record is
+//!   then one cache line);
 //!
 //! and one entry in each of two dense arrays, the visit mark and the alive flag, which the
 //! searches over neighbours read far more often than the records (a few bytes per facet, so
@@ -67,6 +68,10 @@ pub(super) struct Arena {
     pub(super) dim: usize,
     int: Vec<u32>,
     real: Vec<f64>,
+    /// Unused entries before the first record of `real`, so that the records start on a
+    /// 64-byte boundary (a 6-D facet's record, eight `f64`, is then one cache line; the
+    /// searches read a neighbour's normal and offset and write its apex distance there).
+    rb: usize,
     /// Per slot: the visit mark of the current step.
     marks: Vec<u32>,
     /// Per slot: whether the facet is alive.
@@ -205,6 +210,8 @@ impl Arena {
         a.log.clear();
         a.int.clear();
         a.real.clear();
+        a.rb = 0;
+        a.align_real();
         a.marks.clear();
         a.live.clear();
         a.outside.iter_mut().for_each(Vec::clear);
@@ -236,10 +243,26 @@ impl Arena {
         POOL.with(|p| *p.borrow_mut() = Some(self));
     }
 
+    /// Moves the records of `real` (after a reallocation, or for an empty store) so that
+    /// they start on a 64-byte boundary ([`Self::rb`]); a matter of speed only.
+    fn align_real(&mut self) {
+        // Room for the largest shift, so that the move below does not reallocate again.
+        self.real.reserve(8);
+        let misalign = (self.real.as_ptr() as usize + 8 * self.rb) % 64 / 8;
+        let want = (self.rb + 8 - misalign) % 8;
+        if want > self.rb {
+            self.real
+                .splice(0..0, std::iter::repeat_n(0.0, want - self.rb));
+        } else if want < self.rb {
+            self.real.drain(0..self.rb - want);
+        }
+        self.rb = want;
+    }
+
     /// Number of slots, dead ones included.
     #[inline]
     pub(super) fn slots(&self) -> usize {
-        self.real.len() / real_stride(self.dim)
+        (self.real.len() - self.rb) / real_stride(self.dim)
     }
 
     #[inline]
@@ -250,13 +273,14 @@ impl Arena {
     #[inline]
     pub(super) fn normal(&self, f: usize) -> &[f64] {
         let d = self.dim;
-        &self.real[f * real_stride(d)..f * real_stride(d) + d]
+        let r = self.rb + f * real_stride(d);
+        &self.real[r..r + d]
     }
 
     #[inline]
     pub(super) fn offset(&self, f: usize) -> f64 {
         let d = self.dim;
-        self.real[f * real_stride(d) + d]
+        self.real[self.rb + f * real_stride(d) + d]
     }
 
     #[inline]
@@ -273,7 +297,7 @@ impl Arena {
 
     #[inline]
     fn normal_d<const D: usize>(&self, f: usize) -> &[f64; D] {
-        let r = f * real_stride(D);
+        let r = self.rb + f * real_stride(D);
         self.real[r..r + D].try_into().expect("D normal entries")
     }
 
@@ -317,19 +341,19 @@ impl Arena {
     #[inline]
     fn apex_dist(&self, f: usize) -> f64 {
         let d = self.dim;
-        self.real[f * real_stride(d) + d + 1]
+        self.real[self.rb + f * real_stride(d) + d + 1]
     }
 
     #[inline]
     fn set_apex_dist(&mut self, f: usize, h: f64) {
         let d = self.dim;
-        self.real[f * real_stride(d) + d + 1] = h;
+        self.real[self.rb + f * real_stride(d) + d + 1] = h;
     }
 
     /// Signed distance of point `i` above facet `f` (`n . x - b`).
     #[inline]
     pub(super) fn dist_d<const D: usize>(&self, pts: &[f64], f: usize, i: usize) -> f64 {
-        let r = f * real_stride(D);
+        let r = self.rb + f * real_stride(D);
         let nb: &[f64; D] = self.real[r..r + D].try_into().expect("D normal entries");
         let x: &[f64; D] = pts[i * D..(i + 1) * D]
             .try_into()
@@ -407,7 +431,7 @@ impl Arena {
         rec[D..].fill(NONE);
         self.marks[id] = 0;
         self.live[id] = true;
-        let rr = &mut self.real[id * sr..(id + 1) * sr];
+        let rr = &mut self.real[self.rb + id * sr..self.rb + (id + 1) * sr];
         rr[..D].copy_from_slice(&normal);
         rr[D] = offset;
         rr[D + 1] = 0.0;
@@ -426,8 +450,12 @@ impl Arena {
         let id = self.slots();
         self.int
             .extend_from_slice(&[NONE; int_stride(MAX_DIM)][..int_stride(D)]);
+        let before = self.real.as_ptr();
         self.real
             .extend_from_slice(&[0.0; real_stride(MAX_DIM)][..real_stride(D)]);
+        if self.real.as_ptr() != before {
+            self.align_real();
+        }
         self.marks.push(0);
         self.live.push(true);
         if self.outside.len() <= id {
@@ -447,8 +475,12 @@ impl Arena {
         self.int.extend(std::iter::repeat_n(NONE, d));
         self.marks.push(0);
         self.live.push(true);
+        let before = self.real.as_ptr();
         self.real.extend_from_slice(normal);
         self.real.extend_from_slice(&[offset, 0.0]);
+        if self.real.as_ptr() != before {
+            self.align_real();
+        }
         if self.outside.len() <= id {
             self.outside.push(Vec::new());
         }
@@ -514,7 +546,7 @@ impl Arena {
         let mut planes = std::mem::take(&mut self.planes);
         planes.clear();
         for &(nf, _, _) in &self.new_facets {
-            let r = nf as usize * real_stride(D);
+            let r = self.rb + nf as usize * real_stride(D);
             planes.extend_from_slice(&self.real[r..r + D + 1]);
         }
         for &i in &orphans {
@@ -696,7 +728,8 @@ impl Arena {
                     continue;
                 }
                 // The apex's distance above g (as `dist_d`), kept in g's record.
-                let rec: &mut [f64] = &mut self.real[g * real_stride(D)..(g + 1) * real_stride(D)];
+                let r = self.rb + g * real_stride(D);
+                let rec: &mut [f64] = &mut self.real[r..r + real_stride(D)];
                 let mut s = 0.0;
                 for j in 0..D {
                     s += rec[j] * x[j];
@@ -1274,7 +1307,9 @@ impl Arena {
             }
             if w != f {
                 self.int.copy_within(f * si..(f + 1) * si, w * si);
-                self.real.copy_within(f * sr..(f + 1) * sr, w * sr);
+                let rb = self.rb;
+                self.real
+                    .copy_within(rb + f * sr..rb + (f + 1) * sr, rb + w * sr);
                 self.outside.swap(w, f);
                 self.marks[w] = self.marks[f];
                 self.live[w] = true;
@@ -1287,7 +1322,7 @@ impl Arena {
             w += 1;
         }
         self.int.truncate(next * si);
-        self.real.truncate(next * sr);
+        self.real.truncate(self.rb + next * sr);
         self.marks.truncate(next);
         self.live.truncate(next);
         self.free.clear();
