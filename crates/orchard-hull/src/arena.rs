@@ -3,12 +3,13 @@
 //! During construction every facet is one record in each of two flat arrays (`u32` indices
 //! keep the store about half the size of `usize` fields):
 //!
-//! - `int` (`u32`, stride `3d`): the `d` vertices, the `d` neighbours (`neighbours[i]` is
-//!   across the ridge opposite `vertices[i]`) and the `d` new facets built on the facet's
-//!   ridges in the current step;
+//! - `int` (`u32`, stride `2d` rounded up to a power of two): the `d` vertices and the `d`
+//!   neighbours (`neighbours[i]` is across the ridge opposite `vertices[i]`);
 //! - `real` (`f64`, stride `d + 2`): the outward unit normal, the offset and the current apex's
-//!   distance above the facet, the records starting on a 64-byte boundary (a 6-D record is
-//!   then one cache line);
+//!   distance above the facet;
+//!
+//! both starting on a 64-byte boundary, so that a record of up to 8-D in `int` and of 6-D in
+//! `real` is one cache line,
 //!
 //! and one entry in each of two dense arrays, the visit mark and the alive flag, which the
 //! searches over neighbours read far more often than the records (a few bytes per facet, so
@@ -26,8 +27,9 @@ use super::HullError;
 /// "No facet" in the `u32` fields.
 pub(super) const NONE: u32 = u32::MAX;
 
+/// `2d` rounded up to a power of two, so that an aligned record never straddles a cache line.
 const fn int_stride(d: usize) -> usize {
-    3 * d
+    (2 * d).next_power_of_two()
 }
 
 const fn real_stride(d: usize) -> usize {
@@ -67,6 +69,11 @@ pub(super) fn topology(message: &str) -> HullError {
 pub(super) struct Arena {
     pub(super) dim: usize,
     int: Vec<u32>,
+    /// Unused entries before the first record of `int` (as [`Self::rb`] for `real`).
+    ib: usize,
+    /// Scratch of a step linked by the ridge walk: `walk_new[v * d + s]` is the new facet on
+    /// visible facet `v`'s horizon ridge `s` (only the current step's entries are read).
+    walk_new: Vec<u32>,
     real: Vec<f64>,
     /// Unused entries before the first record of `real`, so that the records start on a
     /// 64-byte boundary (a 6-D facet's record, eight `f64`, is then one cache line; the
@@ -209,6 +216,8 @@ impl Arena {
         a.logging = false;
         a.log.clear();
         a.int.clear();
+        a.ib = 0;
+        a.align_int();
         a.real.clear();
         a.rb = 0;
         a.align_real();
@@ -259,6 +268,20 @@ impl Arena {
         self.rb = want;
     }
 
+    /// [`Self::align_real`] for `int` ([`Self::ib`]).
+    fn align_int(&mut self) {
+        self.int.reserve(16);
+        let misalign = (self.int.as_ptr() as usize + 4 * self.ib) % 64 / 4;
+        let want = (self.ib + 16 - misalign) % 16;
+        if want > self.ib {
+            self.int
+                .splice(0..0, std::iter::repeat_n(NONE, want - self.ib));
+        } else if want < self.ib {
+            self.int.drain(0..self.ib - want);
+        }
+        self.ib = want;
+    }
+
     /// Number of slots, dead ones included.
     #[inline]
     pub(super) fn slots(&self) -> usize {
@@ -286,13 +309,15 @@ impl Arena {
     #[inline]
     pub(super) fn vertices(&self, f: usize) -> &[u32] {
         let d = self.dim;
-        &self.int[f * int_stride(d)..f * int_stride(d) + d]
+        let r = self.ib + f * int_stride(d);
+        &self.int[r..r + d]
     }
 
     #[inline]
     pub(super) fn neighbors(&self, f: usize) -> &[u32] {
         let d = self.dim;
-        &self.int[f * int_stride(d) + d..f * int_stride(d) + 2 * d]
+        let r = self.ib + f * int_stride(d) + d;
+        &self.int[r..r + d]
     }
 
     #[inline]
@@ -303,29 +328,29 @@ impl Arena {
 
     #[inline]
     fn verts_d<const D: usize>(&self, f: usize) -> [u32; D] {
-        let r = f * int_stride(D);
+        let r = self.ib + f * int_stride(D);
         self.int[r..r + D].try_into().expect("D vertex slots")
     }
 
     #[inline]
     fn neigh_d<const D: usize>(&self, f: usize) -> [u32; D] {
-        let r = f * int_stride(D) + D;
+        let r = self.ib + f * int_stride(D) + D;
         self.int[r..r + D].try_into().expect("D neighbour slots")
     }
 
     #[inline]
     fn set_neigh<const D: usize>(&mut self, f: usize, slot: usize, g: u32) {
-        self.int[f * int_stride(D) + D + slot] = g;
+        self.int[self.ib + f * int_stride(D) + D + slot] = g;
     }
 
     #[inline]
     fn neigh_at<const D: usize>(&self, f: usize, slot: usize) -> u32 {
-        self.int[f * int_stride(D) + D + slot]
+        self.int[self.ib + f * int_stride(D) + D + slot]
     }
 
     #[inline]
     fn new_at<const D: usize>(&self, f: usize, slot: usize) -> u32 {
-        self.int[f * int_stride(D) + 2 * D + slot]
+        self.walk_new[f * D + slot]
     }
 
     #[inline]
@@ -426,7 +451,7 @@ impl Arena {
             Some(id) => id as usize,
             None => self.new_slot::<D>(),
         };
-        let rec = &mut self.int[id * si..(id + 1) * si];
+        let rec = &mut self.int[self.ib + id * si..self.ib + id * si + 2 * D];
         rec[..D].copy_from_slice(verts);
         rec[D..].fill(NONE);
         self.marks[id] = 0;
@@ -448,8 +473,12 @@ impl Arena {
     #[inline(never)]
     fn new_slot<const D: usize>(&mut self) -> usize {
         let id = self.slots();
+        let before = self.int.as_ptr();
         self.int
             .extend_from_slice(&[NONE; int_stride(MAX_DIM)][..int_stride(D)]);
+        if self.int.as_ptr() != before {
+            self.align_int();
+        }
         let before = self.real.as_ptr();
         self.real
             .extend_from_slice(&[0.0; real_stride(MAX_DIM)][..real_stride(D)]);
@@ -470,9 +499,14 @@ impl Arena {
         let d = self.dim;
         let id = self.slots();
         self.alive += 1;
+        let before = self.int.as_ptr();
         self.int.extend_from_slice(verts);
         self.int.extend_from_slice(neigh);
-        self.int.extend(std::iter::repeat_n(NONE, d));
+        self.int
+            .extend(std::iter::repeat_n(NONE, int_stride(d) - 2 * d));
+        if self.int.as_ptr() != before {
+            self.align_int();
+        }
         self.marks.push(0);
         self.live.push(true);
         let before = self.real.as_ptr();
@@ -781,7 +815,6 @@ impl Arena {
                 }
                 let nf = self.push_facet::<D>(pts, interior, &verts, Some((v, g, dv, dg, s)));
                 self.set_neigh::<D>(nf as usize, s, g as u32);
-                self.int[v * int_stride(D) + 2 * D + s] = nf;
                 // Repoint g's link from v to nf.
                 let slot = self
                     .neigh_d::<D>(g)
@@ -849,6 +882,7 @@ impl Arena {
         let gen = self.ridge_gen;
         let table = &mut self.ridges[..cap];
         let int = &mut self.int;
+        let ib = self.ib;
         let hashes = &self.vertex_hash[..n];
         #[cfg(test)]
         let colliding = self.colliding_hashes;
@@ -856,7 +890,7 @@ impl Arena {
         let mut bad = false;
         for &(f1, _, s) in &self.new_facets {
             let (f1, s) = (f1 as usize, s as usize);
-            let base = f1 * int_stride(D);
+            let base = ib + f1 * int_stride(D);
             let fv: [u32; D] = int[base..base + D].try_into().expect("D vertex slots");
             let mut hv = [0u64; D];
             let mut total = 0u64;
@@ -893,8 +927,10 @@ impl Arena {
                             e.meta = (gen << 2) | 2;
                             matched += 1;
                             int[base + D + t] = other >> 3;
-                            int[(other >> 3) as usize * int_stride(D) + D + (other & 7) as usize] =
-                                code >> 3;
+                            int[ib
+                                + (other >> 3) as usize * int_stride(D)
+                                + D
+                                + (other & 7) as usize] = code >> 3;
                         } else {
                             bad = true;
                         }
@@ -914,6 +950,12 @@ impl Arena {
     /// slot of the other vertex outside K. `false` when the horizon is not a sphere.
     fn link_by_walk<const D: usize>(&mut self) -> Result<bool, HullError> {
         let vis = (self.stamp << 1) | 1;
+        if self.walk_new.len() < self.slots() * D {
+            self.walk_new.resize(self.slots() * D, NONE);
+        }
+        for &(nf, v, s) in &self.new_facets {
+            self.walk_new[v as usize * D + s as usize] = nf;
+        }
         for k in 0..self.new_facets.len() {
             let (f1, v, s) = self.new_facets[k];
             let (f1, v, s) = (f1 as usize, v as usize, s as usize);
@@ -941,7 +983,7 @@ impl Arena {
                         .iter()
                         .position(|&x| x as usize == cur)
                         .ok_or_else(|| topology("visible facet does not link back"))?;
-                    let kv = self.int[cur * int_stride(D) + keep];
+                    let kv = self.int[self.ib + cur * int_stride(D) + keep];
                     let kslot = self
                         .verts_d::<D>(next)
                         .iter()
@@ -1045,13 +1087,14 @@ impl Arena {
         let gen = self.ridge_gen;
         let table = &mut self.ridges[..cap];
         let int = &mut self.int;
+        let ib = self.ib;
         let mut matched = 0usize;
         let mut bad = false;
         for &(f1, _, s) in &self.new_facets {
             let (f1, s) = (f1 as usize, s as usize);
             // The horizon ridge's vertices as `vertex << 8 | slot` (the apex slot skipped,
             // branch-free), sorted by an odd-even transposition network.
-            let base = f1 * int_stride(D);
+            let base = ib + f1 * int_stride(D);
             let fv: [u32; D] = int[base..base + D].try_into().expect("D vertex slots");
             let mut r = [0u64; D];
             let mut c = 0;
@@ -1099,8 +1142,10 @@ impl Arena {
                             e.meta = (gen << 2) | 2;
                             matched += 1;
                             int[base + D + (code & 7) as usize] = other >> 3;
-                            int[(other >> 3) as usize * int_stride(D) + D + (other & 7) as usize] =
-                                code >> 3;
+                            int[ib
+                                + (other >> 3) as usize * int_stride(D)
+                                + D
+                                + (other & 7) as usize] = code >> 3;
                         } else {
                             bad = true;
                         }
@@ -1266,7 +1311,7 @@ impl Arena {
     /// Sets neighbour `slot` of facet `f` (runtime dimension).
     pub(super) fn link(&mut self, f: usize, slot: usize, g: u32) {
         let d = self.dim;
-        self.int[f * int_stride(d) + d + slot] = g;
+        self.int[self.ib + f * int_stride(d) + d + slot] = g;
     }
 
     /// Alive facet slots, ascending.
@@ -1306,7 +1351,9 @@ impl Arena {
                 continue;
             }
             if w != f {
-                self.int.copy_within(f * si..(f + 1) * si, w * si);
+                let ib = self.ib;
+                self.int
+                    .copy_within(ib + f * si..ib + (f + 1) * si, ib + w * si);
                 let rb = self.rb;
                 self.real
                     .copy_within(rb + f * sr..rb + (f + 1) * sr, rb + w * sr);
@@ -1315,13 +1362,12 @@ impl Arena {
                 self.live[w] = true;
             }
             for slot in 0..d {
-                let g = self.int[w * si + d + slot];
-                self.int[w * si + d + slot] = map[g as usize];
+                let g = self.int[self.ib + w * si + d + slot];
+                self.int[self.ib + w * si + d + slot] = map[g as usize];
             }
-            self.int[w * si + 2 * d..w * si + 3 * d].fill(NONE);
             w += 1;
         }
-        self.int.truncate(next * si);
+        self.int.truncate(self.ib + next * si);
         self.real.truncate(self.rb + next * sr);
         self.marks.truncate(next);
         self.live.truncate(next);
