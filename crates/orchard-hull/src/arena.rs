@@ -93,6 +93,13 @@ pub(super) struct Arena {
     pub(super) created: usize,
     /// Scratch of one step: visible facets, new facets `(facet, visible parent, slot)`.
     pub(super) visible: Vec<u32>,
+    /// Scratch of one step: the horizon ridges `v << 8 | s` (visible facet, slot) in the order
+    /// [`Self::build_cone`] cones them, noted by the first visibility search; the first
+    /// `horizon_len` entries are valid, and only while `horizon_ok` (a repair that widens
+    /// the visible set clears it).
+    horizon: Vec<u64>,
+    horizon_len: usize,
+    horizon_ok: bool,
     pub(super) new_facets: Vec<(u32, u32, u32)>,
     /// Entries of `new_facets` on a horizon ridge without a clear margin (`build_cone`).
     ambiguous: Vec<u32>,
@@ -187,6 +194,19 @@ fn qr_hyperplane<const D: usize>(
         offset = -offset;
     }
     offset
+}
+
+/// The first slot of `list` holding `x`, found without a branch on where (a search that
+/// stops at the match mispredicts its exit almost every time).
+#[inline]
+fn slot_of<const D: usize>(list: &[u32; D], x: u32) -> Option<usize> {
+    let mut at = D;
+    for k in (0..D).rev() {
+        if list[k] == x {
+            at = k;
+        }
+    }
+    (at < D).then_some(at)
 }
 
 /// splitmix64 (Steele, Lea & Flood 2014) of `i`: a fixed pseudo-random value per index.
@@ -673,6 +693,8 @@ impl Arena {
         self.set_mark::<D>(f0, vis);
         let h0 = self.dist_d::<D>(pts, f0, apex);
         self.set_apex_dist(f0, h0);
+        self.horizon_len = 0;
+        self.horizon_ok = true;
         self.grow_visible::<D>(pts, threshold, apex, 0);
         for attempt in 0..=MAX_REPAIRS {
             let log_len = self.log.len();
@@ -734,6 +756,7 @@ impl Arena {
             if self.visible.len() == before {
                 break;
             }
+            self.horizon_ok = false;
             self.grow_visible::<D>(pts, threshold, apex, before);
         }
         Ok(false)
@@ -753,12 +776,21 @@ impl Arena {
         let x: &[f64; D] = pts[apex * D..(apex + 1) * D]
             .try_into()
             .expect("D point coordinates");
+        let mut hn = self.horizon_len;
         while k < self.visible.len() {
             let v = self.visible[k] as usize;
             k += 1;
-            for g in self.neigh_d::<D>(v) {
+            if self.horizon.len() < hn + D {
+                self.horizon.resize(hn + D + 256, 0);
+            }
+            for (t, g) in self.neigh_d::<D>(v).into_iter().enumerate() {
                 let g = g as usize;
-                if self.mark::<D>(g) >> 1 == stamp {
+                let m = self.mark::<D>(g);
+                // The ridge at `t` is on the horizon when g is hidden: noted in any case, kept
+                // (the count advanced) only then, without a branch on it.
+                self.horizon[hn] = (v as u64) << 8 | t as u64;
+                if m >> 1 == stamp {
+                    hn += usize::from(m != vis);
                     continue;
                 }
                 // The apex's distance above g (as `dist_d`), kept in g's record.
@@ -775,9 +807,41 @@ impl Arena {
                     self.visible.push(g as u32);
                 } else {
                     self.set_mark::<D>(g, seen);
+                    hn += 1;
                 }
             }
         }
+        self.horizon_len = hn;
+    }
+
+    /// The new facet on horizon ridge `s` of visible facet `v` (through the apex and `v`'s
+    /// other vertices), linked to the hidden facet across the ridge ([`Self::build_cone`]).
+    #[inline]
+    fn cone_ridge<const D: usize>(
+        &mut self,
+        pts: &[f64],
+        interior: &[f64],
+        tol: f64,
+        apex: usize,
+        v: usize,
+        s: usize,
+    ) -> Result<(), HullError> {
+        let g = self.neigh_at::<D>(v, s) as usize;
+        let dv = self.apex_dist(v);
+        let mut verts = self.verts_d::<D>(v);
+        verts[s] = apex as u32;
+        let dg = self.apex_dist(g);
+        if dv <= tol || dg >= -tol {
+            self.ambiguous.push(self.new_facets.len() as u32);
+        }
+        let nf = self.push_facet::<D>(pts, interior, &verts, Some((v, g, dv, dg, s)));
+        self.set_neigh::<D>(nf as usize, s, g as u32);
+        // Repoint g's link from v to nf.
+        let slot = slot_of(&self.neigh_d::<D>(g), v as u32)
+            .ok_or_else(|| topology("horizon facet does not link back"))?;
+        self.set_neigh::<D>(g, slot, nf);
+        self.new_facets.push((nf, v as u32, s as u32));
+        Ok(())
     }
 
     /// Cones the horizon of `self.visible` to the apex and links the new facets. Returns
@@ -798,31 +862,28 @@ impl Arena {
         self.ambiguous.clear();
         // Cone the horizon ridges to the apex (normals from the pencil of the two facets
         // around each horizon ridge, `push_facet`).
-        for k in 0..self.visible.len() {
-            let v = self.visible[k] as usize;
-            let dv = self.apex_dist(v);
-            let nb = self.neigh_d::<D>(v);
-            for (s, &g) in nb.iter().enumerate() {
-                let g = g as usize;
-                if self.mark::<D>(g) == vis {
-                    continue;
+        if self.horizon_ok {
+            // The horizon ridges noted by the visibility search, in the order of the scan below.
+            for k in 0..self.horizon_len {
+                let e = self.horizon[k];
+                self.cone_ridge::<D>(
+                    pts,
+                    interior,
+                    tol,
+                    apex,
+                    (e >> 8) as usize,
+                    (e & 0xff) as usize,
+                )?;
+            }
+        } else {
+            for k in 0..self.visible.len() {
+                let v = self.visible[k] as usize;
+                let nb = self.neigh_d::<D>(v);
+                for (s, &g) in nb.iter().enumerate() {
+                    if self.mark::<D>(g as usize) != vis {
+                        self.cone_ridge::<D>(pts, interior, tol, apex, v, s)?;
+                    }
                 }
-                let mut verts = self.verts_d::<D>(v);
-                verts[s] = apex as u32;
-                let dg = self.apex_dist(g);
-                if dv <= tol || dg >= -tol {
-                    self.ambiguous.push(self.new_facets.len() as u32);
-                }
-                let nf = self.push_facet::<D>(pts, interior, &verts, Some((v, g, dv, dg, s)));
-                self.set_neigh::<D>(nf as usize, s, g as u32);
-                // Repoint g's link from v to nf.
-                let slot = self
-                    .neigh_d::<D>(g)
-                    .iter()
-                    .position(|&x| x as usize == v)
-                    .ok_or_else(|| topology("horizon facet does not link back"))?;
-                self.set_neigh::<D>(g, slot, nf);
-                self.new_facets.push((nf, v as u32, s as u32));
             }
         }
         let clear = self.ambiguous.is_empty();
@@ -904,10 +965,14 @@ impl Arena {
             }
             // The apex's term out: the horizon ridge's vertices.
             total = total.wrapping_sub(hv[s]);
+            // The slots but the apex's, gathered without a branch on `s`.
+            let mut others = [0usize; D];
+            let mut c = 0;
             for t in 0..D {
-                if t == s {
-                    continue;
-                }
+                others[c] = t;
+                c += usize::from(t != s);
+            }
+            for &t in &others[..D - 1] {
                 let key = total.wrapping_sub(hv[t]);
                 let code = ((f1 as u32) << 3) | t as u32;
                 let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift) as usize;
