@@ -965,14 +965,9 @@ impl Arena {
             }
             // The apex's term out: the horizon ridge's vertices.
             total = total.wrapping_sub(hv[s]);
-            // The slots but the apex's, gathered without a branch on `s`.
-            let mut others = [0usize; D];
-            let mut c = 0;
-            for t in 0..D {
-                others[c] = t;
-                c += usize::from(t != s);
-            }
-            for &t in &others[..D - 1] {
+            // The slots but the apex's, without a branch on `s`.
+            for i in 0..D - 1 {
+                let t = i + usize::from(i >= s);
                 let key = total.wrapping_sub(hv[t]);
                 let code = ((f1 as u32) << 3) | t as u32;
                 let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift) as usize;
