@@ -59,13 +59,15 @@
 //! With [`QualityOptions::compute_volume`] (the default) the full hull of the primitive
 //! wrenches is built; it gives the volume, `epsilon_l1 = min_f b_f` and the seed of the
 //! L-infinity refinement. Without it, [`orchard_hull::nearest_facet`] computes the same
-//! `epsilon_l1` (exact, certified with the L1 support function `h(u) = max_ij u . w_ij`) while
-//! processing only the facets nearer the origin than the best upper bound found, and stops as
-//! soon as a hyperplane with every primitive wrench on its inner side passes within the
-//! tolerance of the origin (not force closure). The two paths agree on the status and on
-//! `epsilon_l1` (0 unless force closure). For well-spread grasps the
-//! saving is modest (the inner polytope must contain the inscribed ball, which takes most
-//! primitive wrenches); the larger saving is skipping the volume.
+//! `epsilon_l1` (exact, certified with the L1 support function `h(u) = max_ij u . w_ij`) by
+//! the expanding polytope algorithm: it always refines the nearest facet of an inner polytope
+//! with the support point in its normal direction, so no facet farther from the origin than
+//! `epsilon_l1` is refined, and it stops as soon as a hyperplane with every primitive wrench
+//! on its inner side passes within the tolerance of the origin (not force closure). The two
+//! paths agree on the status and on `epsilon_l1` (0 unless force closure). For well-spread
+//! grasps the inner polytope must contain the inscribed ball, which takes most primitive
+//! wrenches near it (13 point contacts with 8-edge cones: 80 of 104; as patches: 96 of 520,
+//! and a fifth of the full hull's facets), and the larger saving is skipping the volume.
 //!
 //! When the L-infinity epsilon is not wanted either, the search is also split
 //! ([`orchard_hull::nearest_facet_split`], [`QualityOptions::epsilon_split`]): far points
@@ -127,8 +129,9 @@ pub struct QualityOptions {
     /// Whether to compute the L1 volume, which needs the full hull of the primitive wrenches
     /// (the epsilons do not: see the module docs). Default `true`; `false` leaves
     /// `volume_l1 = None` (0 for degenerate grasps) and is faster (for 13 well-spread contacts
-    /// with 8-edge cones, single-threaded, about 1.6x for point, 1.9x for soft and 8x for patch
-    /// contacts, and 2x more with [`QualityOptions::epsilon_split`]; `quality` bench).
+    /// with 8-edge cones, single-threaded, about 2.5x for point and soft and 11x for patch
+    /// contacts, and up to 2x more with [`QualityOptions::epsilon_split`] on two free cores;
+    /// `quality` bench).
     pub compute_volume: bool,
     /// Cap on the facets of the full L1 hull built for the volume (default
     /// [`DEFAULT_VOLUME_MAX_FACETS`]; `None`: only [`HullOptions::max_facets`]). A hull that
