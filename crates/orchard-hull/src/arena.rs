@@ -3,11 +3,13 @@
 //! During construction every facet is one record in each of two flat arrays (`u32` indices
 //! keep the store about half the size of `usize` fields):
 //!
-//! - `int` (`u32`, stride `3d`): the `d` vertices, the `d` neighbours (`neighbours[i]` is
-//!   across the ridge opposite `vertices[i]`) and the `d` new facets built on the facet's
-//!   ridges in the current step;
+//! - `int` (`u32`, stride `2d` rounded up to a power of two): the `d` vertices and the `d`
+//!   neighbours (`neighbours[i]` is across the ridge opposite `vertices[i]`);
 //! - `real` (`f64`, stride `d + 2`): the outward unit normal, the offset and the current apex's
 //!   distance above the facet;
+//!
+//! both starting on a 64-byte boundary, so that a record of up to 8-D in `int` and of 6-D in
+//! `real` is one cache line,
 //!
 //! and one entry in each of two dense arrays, the visit mark and the alive flag, which the
 //! searches over neighbours read far more often than the records (a few bytes per facet, so
@@ -25,8 +27,9 @@ use super::HullError;
 /// "No facet" in the `u32` fields.
 pub(super) const NONE: u32 = u32::MAX;
 
+/// `2d` rounded up to a power of two, so that an aligned record never straddles a cache line.
 const fn int_stride(d: usize) -> usize {
-    3 * d
+    (2 * d).next_power_of_two()
 }
 
 const fn real_stride(d: usize) -> usize {
@@ -66,7 +69,16 @@ pub(super) fn topology(message: &str) -> HullError {
 pub(super) struct Arena {
     pub(super) dim: usize,
     int: Vec<u32>,
+    /// Unused entries before the first record of `int` (as [`Self::rb`] for `real`).
+    ib: usize,
+    /// Scratch of a step linked by the ridge walk: `walk_new[v * d + s]` is the new facet on
+    /// visible facet `v`'s horizon ridge `s` (only the current step's entries are read).
+    walk_new: Vec<u32>,
     real: Vec<f64>,
+    /// Unused entries before the first record of `real`, so that the records start on a
+    /// 64-byte boundary (a 6-D facet's record, eight `f64`, is then one cache line; the
+    /// searches read a neighbour's normal and offset and write its apex distance there).
+    rb: usize,
     /// Per slot: the visit mark of the current step.
     marks: Vec<u32>,
     /// Per slot: whether the facet is alive.
@@ -81,6 +93,13 @@ pub(super) struct Arena {
     pub(super) created: usize,
     /// Scratch of one step: visible facets, new facets `(facet, visible parent, slot)`.
     pub(super) visible: Vec<u32>,
+    /// Scratch of one step: the horizon ridges `v << 8 | s` (visible facet, slot) in the order
+    /// [`Self::build_cone`] cones them, noted by the first visibility search; the first
+    /// `horizon_len` entries are valid, and only while `horizon_ok` (a repair that widens
+    /// the visible set clears it).
+    horizon: Vec<u64>,
+    horizon_len: usize,
+    horizon_ok: bool,
     pub(super) new_facets: Vec<(u32, u32, u32)>,
     /// Entries of `new_facets` on a horizon ridge without a clear margin (`build_cone`).
     ambiguous: Vec<u32>,
@@ -103,6 +122,9 @@ pub(super) struct Arena {
     /// step's).
     ridges: Vec<RidgeEntry>,
     ridge_gen: u32,
+    /// Per point index: a fixed pseudo-random 64-bit value (`splitmix64` of the index), whose
+    /// sums key the ridges in [`Self::link_by_ridge_sums`]; grown on demand, kept in the pool.
+    vertex_hash: Vec<u64>,
     /// Link new facets by the ridge walk only (tests compare the two ways).
     pub(super) force_walk: bool,
     /// When on, every facet made is also recorded in `log` (for callers that keep their own
@@ -112,12 +134,24 @@ pub(super) struct Arena {
     /// Tests: reject every step, as if round-off defeated every repair.
     #[cfg(test)]
     reject_all: bool,
+    /// Tests: visibility attempts still to reject ([`REJECT_FIRST_ATTEMPTS`]).
+    #[cfg(test)]
+    reject_first: usize,
+    /// Tests: every vertex hashes alike, so that every ridge-sum pass collides and the exact
+    /// table relinks the step.
+    #[cfg(test)]
+    colliding_hashes: bool,
 }
 
 #[cfg(test)]
 thread_local! {
     /// Tests: the next store taken on this thread rejects every step.
     pub(super) static REJECT_NEXT_STORE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    /// Tests: the next store taken on this thread rejects this many visibility attempts
+    /// ([`Arena::cone_apex`] makes two per step) before accepting any.
+    pub(super) static REJECT_FIRST_ATTEMPTS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    /// Tests: the next store taken on this thread hashes every vertex alike.
+    pub(super) static COLLIDE_NEXT_STORE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
 /// A ridge shared by two new facets of a step: `key` packs its vertices other than the apex,
@@ -129,6 +163,58 @@ struct RidgeEntry {
     key: u64,
     first: u32,
     meta: u32,
+}
+
+/// The hyperplane through `verts` by a Householder QR of their edges, its normal written to
+/// `normal` and oriented away from `interior`; returns its offset (the mean over the vertices).
+#[cold]
+#[inline(never)]
+fn qr_hyperplane<const D: usize>(
+    pts: &[f64],
+    interior: &[f64],
+    verts: &[u32; D],
+    normal: &mut [f64; D],
+) -> f64 {
+    let mut buf = [0.0_f64; MAX_DIM * MAX_DIM];
+    for (r, &v) in verts.iter().enumerate() {
+        let v = v as usize;
+        buf[r * D..(r + 1) * D].copy_from_slice(&pts[v * D..(v + 1) * D]);
+    }
+    let mut n = [0.0_f64; MAX_DIM];
+    hyperplane_normal(D, &buf, &mut n);
+    normal.copy_from_slice(&n[..D]);
+    let mut offset = 0.0;
+    for &v in verts {
+        let v = v as usize;
+        offset += dot(normal, &pts[v * D..(v + 1) * D]);
+    }
+    offset /= D as f64;
+    if dot(normal, interior) > offset {
+        normal.iter_mut().for_each(|x| *x = -*x);
+        offset = -offset;
+    }
+    offset
+}
+
+/// The first slot of `list` holding `x`, found without a branch on where (a search that
+/// stops at the match mispredicts its exit almost every time).
+#[inline]
+fn slot_of<const D: usize>(list: &[u32; D], x: u32) -> Option<usize> {
+    let mut at = D;
+    for k in (0..D).rev() {
+        if list[k] == x {
+            at = k;
+        }
+    }
+    (at < D).then_some(at)
+}
+
+/// splitmix64 (Steele, Lea & Flood 2014) of `i`: a fixed pseudo-random value per index.
+fn splitmix64(i: u64) -> u64 {
+    let mut z = i.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
 }
 
 /// Bits per vertex field of a ridge key for `n` points, if `d - 2` fields fit 64 bits.
@@ -150,7 +236,11 @@ impl Arena {
         a.logging = false;
         a.log.clear();
         a.int.clear();
+        a.ib = 0;
+        a.align_int();
         a.real.clear();
+        a.rb = 0;
+        a.align_real();
         a.marks.clear();
         a.live.clear();
         a.outside.iter_mut().for_each(Vec::clear);
@@ -170,6 +260,8 @@ impl Arena {
         #[cfg(test)]
         {
             a.reject_all = REJECT_NEXT_STORE.with(|c| c.replace(false));
+            a.reject_first = REJECT_FIRST_ATTEMPTS.with(|c| c.replace(0));
+            a.colliding_hashes = COLLIDE_NEXT_STORE.with(|c| c.replace(false));
         }
         // The cleared outside lists stay, beyond the (now zero) slot count, for new slots.
         a
@@ -180,10 +272,40 @@ impl Arena {
         POOL.with(|p| *p.borrow_mut() = Some(self));
     }
 
+    /// Moves the records of `real` (after a reallocation, or for an empty store) so that
+    /// they start on a 64-byte boundary ([`Self::rb`]); a matter of speed only.
+    fn align_real(&mut self) {
+        // Room for the largest shift, so that the move below does not reallocate again.
+        self.real.reserve(8);
+        let misalign = (self.real.as_ptr() as usize + 8 * self.rb) % 64 / 8;
+        let want = (self.rb + 8 - misalign) % 8;
+        if want > self.rb {
+            self.real
+                .splice(0..0, std::iter::repeat_n(0.0, want - self.rb));
+        } else if want < self.rb {
+            self.real.drain(0..self.rb - want);
+        }
+        self.rb = want;
+    }
+
+    /// [`Self::align_real`] for `int` ([`Self::ib`]).
+    fn align_int(&mut self) {
+        self.int.reserve(16);
+        let misalign = (self.int.as_ptr() as usize + 4 * self.ib) % 64 / 4;
+        let want = (self.ib + 16 - misalign) % 16;
+        if want > self.ib {
+            self.int
+                .splice(0..0, std::iter::repeat_n(NONE, want - self.ib));
+        } else if want < self.ib {
+            self.int.drain(0..self.ib - want);
+        }
+        self.ib = want;
+    }
+
     /// Number of slots, dead ones included.
     #[inline]
     pub(super) fn slots(&self) -> usize {
-        self.real.len() / real_stride(self.dim)
+        (self.real.len() - self.rb) / real_stride(self.dim)
     }
 
     #[inline]
@@ -194,58 +316,61 @@ impl Arena {
     #[inline]
     pub(super) fn normal(&self, f: usize) -> &[f64] {
         let d = self.dim;
-        &self.real[f * real_stride(d)..f * real_stride(d) + d]
+        let r = self.rb + f * real_stride(d);
+        &self.real[r..r + d]
     }
 
     #[inline]
     pub(super) fn offset(&self, f: usize) -> f64 {
         let d = self.dim;
-        self.real[f * real_stride(d) + d]
+        self.real[self.rb + f * real_stride(d) + d]
     }
 
     #[inline]
     pub(super) fn vertices(&self, f: usize) -> &[u32] {
         let d = self.dim;
-        &self.int[f * int_stride(d)..f * int_stride(d) + d]
+        let r = self.ib + f * int_stride(d);
+        &self.int[r..r + d]
     }
 
     #[inline]
     pub(super) fn neighbors(&self, f: usize) -> &[u32] {
         let d = self.dim;
-        &self.int[f * int_stride(d) + d..f * int_stride(d) + 2 * d]
+        let r = self.ib + f * int_stride(d) + d;
+        &self.int[r..r + d]
     }
 
     #[inline]
     fn normal_d<const D: usize>(&self, f: usize) -> &[f64; D] {
-        let r = f * real_stride(D);
+        let r = self.rb + f * real_stride(D);
         self.real[r..r + D].try_into().expect("D normal entries")
     }
 
     #[inline]
     fn verts_d<const D: usize>(&self, f: usize) -> [u32; D] {
-        let r = f * int_stride(D);
+        let r = self.ib + f * int_stride(D);
         self.int[r..r + D].try_into().expect("D vertex slots")
     }
 
     #[inline]
     fn neigh_d<const D: usize>(&self, f: usize) -> [u32; D] {
-        let r = f * int_stride(D) + D;
+        let r = self.ib + f * int_stride(D) + D;
         self.int[r..r + D].try_into().expect("D neighbour slots")
     }
 
     #[inline]
     fn set_neigh<const D: usize>(&mut self, f: usize, slot: usize, g: u32) {
-        self.int[f * int_stride(D) + D + slot] = g;
+        self.int[self.ib + f * int_stride(D) + D + slot] = g;
     }
 
     #[inline]
     fn neigh_at<const D: usize>(&self, f: usize, slot: usize) -> u32 {
-        self.int[f * int_stride(D) + D + slot]
+        self.int[self.ib + f * int_stride(D) + D + slot]
     }
 
     #[inline]
     fn new_at<const D: usize>(&self, f: usize, slot: usize) -> u32 {
-        self.int[f * int_stride(D) + 2 * D + slot]
+        self.walk_new[f * D + slot]
     }
 
     #[inline]
@@ -261,19 +386,19 @@ impl Arena {
     #[inline]
     fn apex_dist(&self, f: usize) -> f64 {
         let d = self.dim;
-        self.real[f * real_stride(d) + d + 1]
+        self.real[self.rb + f * real_stride(d) + d + 1]
     }
 
     #[inline]
     fn set_apex_dist(&mut self, f: usize, h: f64) {
         let d = self.dim;
-        self.real[f * real_stride(d) + d + 1] = h;
+        self.real[self.rb + f * real_stride(d) + d + 1] = h;
     }
 
     /// Signed distance of point `i` above facet `f` (`n . x - b`).
     #[inline]
     pub(super) fn dist_d<const D: usize>(&self, pts: &[f64], f: usize, i: usize) -> f64 {
-        let r = f * real_stride(D);
+        let r = self.rb + f * real_stride(D);
         let nb: &[f64; D] = self.real[r..r + D].try_into().expect("D normal entries");
         let x: &[f64; D] = pts[i * D..(i + 1) * D]
             .try_into()
@@ -298,6 +423,7 @@ impl Arena {
     /// interior stays beneath; checked against `interior` when `d_g > 0`), used when `d_v > 0`
     /// unless `n_v` and `n_g` are nearly parallel. Otherwise, and without a hint, the normal is
     /// a Householder QR of the vertices, oriented away from `interior`.
+    #[inline]
     pub(super) fn push_facet<const D: usize>(
         &mut self,
         pts: &[f64],
@@ -317,7 +443,9 @@ impl Arena {
             let len = len2.sqrt();
             if len > 1e-4 * (dv + dg.abs()) {
                 let apex = verts[s] as usize;
-                let x = &pts[apex * D..(apex + 1) * D];
+                let x: &[f64; D] = pts[apex * D..(apex + 1) * D]
+                    .try_into()
+                    .expect("D point coordinates");
                 let mut b = 0.0;
                 let inv = 1.0 / len;
                 for k in 0..D {
@@ -334,48 +462,21 @@ impl Arena {
             }
         }
         if offset.is_nan() {
-            let mut buf = [0.0_f64; MAX_DIM * MAX_DIM];
-            for (r, &v) in verts.iter().enumerate() {
-                let v = v as usize;
-                buf[r * D..(r + 1) * D].copy_from_slice(&pts[v * D..(v + 1) * D]);
-            }
-            let mut n = [0.0_f64; MAX_DIM];
-            hyperplane_normal(D, &buf, &mut n);
-            normal.copy_from_slice(&n[..D]);
-            offset = 0.0;
-            for &v in verts {
-                let v = v as usize;
-                offset += dot(&normal, &pts[v * D..(v + 1) * D]);
-            }
-            offset /= D as f64;
-            if dot(&normal, interior) > offset {
-                normal.iter_mut().for_each(|x| *x = -*x);
-                offset = -offset;
-            }
+            offset = qr_hyperplane::<D>(pts, interior, verts, &mut normal);
         }
         self.created += 1;
         self.alive += 1;
         let (si, sr) = (int_stride(D), real_stride(D));
         let id = match self.free.pop() {
             Some(id) => id as usize,
-            None => {
-                let id = self.slots();
-                self.int.resize((id + 1) * si, NONE);
-                self.real.resize((id + 1) * sr, 0.0);
-                self.marks.push(0);
-                self.live.push(true);
-                if self.outside.len() <= id {
-                    self.outside.push(Vec::new());
-                }
-                id
-            }
+            None => self.new_slot::<D>(),
         };
-        let rec = &mut self.int[id * si..(id + 1) * si];
+        let rec = &mut self.int[self.ib + id * si..self.ib + id * si + 2 * D];
         rec[..D].copy_from_slice(verts);
-        rec[D..3 * D].fill(NONE);
+        rec[D..].fill(NONE);
         self.marks[id] = 0;
         self.live[id] = true;
-        let rr = &mut self.real[id * sr..(id + 1) * sr];
+        let rr = &mut self.real[self.rb + id * sr..self.rb + (id + 1) * sr];
         rr[..D].copy_from_slice(&normal);
         rr[D] = offset;
         rr[D + 1] = 0.0;
@@ -387,23 +488,67 @@ impl Arena {
         id as u32
     }
 
+    /// A new slot at the end of the store (for [`Self::push_facet`] when none is free).
+    #[cold]
+    #[inline(never)]
+    fn new_slot<const D: usize>(&mut self) -> usize {
+        let id = self.slots();
+        let before = self.int.as_ptr();
+        self.int
+            .extend_from_slice(&[NONE; int_stride(MAX_DIM)][..int_stride(D)]);
+        if self.int.as_ptr() != before {
+            self.align_int();
+        }
+        let before = self.real.as_ptr();
+        self.real
+            .extend_from_slice(&[0.0; real_stride(MAX_DIM)][..real_stride(D)]);
+        if self.real.as_ptr() != before {
+            self.align_real();
+        }
+        self.marks.push(0);
+        self.live.push(true);
+        if self.outside.len() <= id {
+            self.outside.push(Vec::new());
+        }
+        id
+    }
+
     /// Appends a facet with known neighbours, normal and offset (rebuilding a store from a
     /// finished hull).
     pub(super) fn push_raw(&mut self, verts: &[u32], neigh: &[u32], normal: &[f64], offset: f64) {
         let d = self.dim;
         let id = self.slots();
         self.alive += 1;
+        let before = self.int.as_ptr();
         self.int.extend_from_slice(verts);
         self.int.extend_from_slice(neigh);
-        self.int.extend(std::iter::repeat_n(NONE, d));
+        self.int
+            .extend(std::iter::repeat_n(NONE, int_stride(d) - 2 * d));
+        if self.int.as_ptr() != before {
+            self.align_int();
+        }
         self.marks.push(0);
         self.live.push(true);
+        let before = self.real.as_ptr();
         self.real.extend_from_slice(normal);
         self.real.extend_from_slice(&[offset, 0.0]);
+        if self.real.as_ptr() != before {
+            self.align_real();
+        }
         if self.outside.len() <= id {
             self.outside.push(Vec::new());
         }
         self.outside[id].clear();
+    }
+
+    /// Kills facet `f` (its slot becomes reusable), which has no outside points (the
+    /// nearest-facet search keeps none).
+    #[inline]
+    pub(super) fn kill_bare(&mut self, f: usize) {
+        debug_assert!(self.outside[f].is_empty());
+        self.live[f] = false;
+        self.alive -= 1;
+        self.free.push(f as u32);
     }
 
     /// Kills facet `f` (its slot becomes reusable) and moves its outside points, other than
@@ -455,7 +600,7 @@ impl Arena {
         let mut planes = std::mem::take(&mut self.planes);
         planes.clear();
         for &(nf, _, _) in &self.new_facets {
-            let r = nf as usize * real_stride(D);
+            let r = self.rb + nf as usize * real_stride(D);
             planes.extend_from_slice(&self.real[r..r + D + 1]);
         }
         for &i in &orphans {
@@ -530,6 +675,11 @@ impl Arena {
         if self.reject_all {
             return Ok(false);
         }
+        #[cfg(test)]
+        if self.reject_first > 0 {
+            self.reject_first -= 1;
+            return Ok(false);
+        }
         // Marks: `2 stamp + 1` visible in this step, `2 stamp` seen and hidden.
         if self.stamp >= (u32::MAX >> 1) - 1 {
             self.marks.fill(0);
@@ -543,6 +693,8 @@ impl Arena {
         self.set_mark::<D>(f0, vis);
         let h0 = self.dist_d::<D>(pts, f0, apex);
         self.set_apex_dist(f0, h0);
+        self.horizon_len = 0;
+        self.horizon_ok = true;
         self.grow_visible::<D>(pts, threshold, apex, 0);
         for attempt in 0..=MAX_REPAIRS {
             let log_len = self.log.len();
@@ -604,6 +756,7 @@ impl Arena {
             if self.visible.len() == before {
                 break;
             }
+            self.horizon_ok = false;
             self.grow_visible::<D>(pts, threshold, apex, before);
         }
         Ok(false)
@@ -620,24 +773,75 @@ impl Arena {
     ) {
         let stamp = self.stamp;
         let (seen, vis) = (stamp << 1, (stamp << 1) | 1);
+        let x: &[f64; D] = pts[apex * D..(apex + 1) * D]
+            .try_into()
+            .expect("D point coordinates");
+        let mut hn = self.horizon_len;
         while k < self.visible.len() {
             let v = self.visible[k] as usize;
             k += 1;
-            for g in self.neigh_d::<D>(v) {
+            if self.horizon.len() < hn + D {
+                self.horizon.resize(hn + D + 256, 0);
+            }
+            for (t, g) in self.neigh_d::<D>(v).into_iter().enumerate() {
                 let g = g as usize;
-                if self.mark::<D>(g) >> 1 == stamp {
+                let m = self.mark::<D>(g);
+                // The ridge at `t` is on the horizon when g is hidden: noted in any case, kept
+                // (the count advanced) only then, without a branch on it.
+                self.horizon[hn] = (v as u64) << 8 | t as u64;
+                if m >> 1 == stamp {
+                    hn += usize::from(m != vis);
                     continue;
                 }
-                let h = self.dist_d::<D>(pts, g, apex);
-                self.set_apex_dist(g, h);
+                // The apex's distance above g (as `dist_d`), kept in g's record.
+                let r = self.rb + g * real_stride(D);
+                let rec: &mut [f64] = &mut self.real[r..r + real_stride(D)];
+                let mut s = 0.0;
+                for j in 0..D {
+                    s += rec[j] * x[j];
+                }
+                let h = s - rec[D];
+                rec[D + 1] = h;
                 if h > threshold {
                     self.set_mark::<D>(g, vis);
                     self.visible.push(g as u32);
                 } else {
                     self.set_mark::<D>(g, seen);
+                    hn += 1;
                 }
             }
         }
+        self.horizon_len = hn;
+    }
+
+    /// The new facet on horizon ridge `s` of visible facet `v` (through the apex and `v`'s
+    /// other vertices), linked to the hidden facet across the ridge ([`Self::build_cone`]).
+    #[inline]
+    fn cone_ridge<const D: usize>(
+        &mut self,
+        pts: &[f64],
+        interior: &[f64],
+        tol: f64,
+        apex: usize,
+        v: usize,
+        s: usize,
+    ) -> Result<(), HullError> {
+        let g = self.neigh_at::<D>(v, s) as usize;
+        let dv = self.apex_dist(v);
+        let mut verts = self.verts_d::<D>(v);
+        verts[s] = apex as u32;
+        let dg = self.apex_dist(g);
+        if dv <= tol || dg >= -tol {
+            self.ambiguous.push(self.new_facets.len() as u32);
+        }
+        let nf = self.push_facet::<D>(pts, interior, &verts, Some((v, g, dv, dg, s)));
+        self.set_neigh::<D>(nf as usize, s, g as u32);
+        // Repoint g's link from v to nf.
+        let slot = slot_of(&self.neigh_d::<D>(g), v as u32)
+            .ok_or_else(|| topology("horizon facet does not link back"))?;
+        self.set_neigh::<D>(g, slot, nf);
+        self.new_facets.push((nf, v as u32, s as u32));
+        Ok(())
     }
 
     /// Cones the horizon of `self.visible` to the apex and links the new facets. Returns
@@ -658,41 +862,145 @@ impl Arena {
         self.ambiguous.clear();
         // Cone the horizon ridges to the apex (normals from the pencil of the two facets
         // around each horizon ridge, `push_facet`).
-        for k in 0..self.visible.len() {
-            let v = self.visible[k] as usize;
-            let dv = self.apex_dist(v);
-            let nb = self.neigh_d::<D>(v);
-            for (s, &g) in nb.iter().enumerate() {
-                let g = g as usize;
-                if self.mark::<D>(g) == vis {
-                    continue;
+        if self.horizon_ok {
+            // The horizon ridges noted by the visibility search, in the order of the scan below.
+            for k in 0..self.horizon_len {
+                let e = self.horizon[k];
+                self.cone_ridge::<D>(
+                    pts,
+                    interior,
+                    tol,
+                    apex,
+                    (e >> 8) as usize,
+                    (e & 0xff) as usize,
+                )?;
+            }
+        } else {
+            for k in 0..self.visible.len() {
+                let v = self.visible[k] as usize;
+                let nb = self.neigh_d::<D>(v);
+                for (s, &g) in nb.iter().enumerate() {
+                    if self.mark::<D>(g as usize) != vis {
+                        self.cone_ridge::<D>(pts, interior, tol, apex, v, s)?;
+                    }
                 }
-                let mut verts = self.verts_d::<D>(v);
-                verts[s] = apex as u32;
-                let dg = self.apex_dist(g);
-                if dv <= tol || dg >= -tol {
-                    self.ambiguous.push(self.new_facets.len() as u32);
-                }
-                let nf = self.push_facet::<D>(pts, interior, &verts, Some((v, g, dv, dg, s)));
-                self.set_neigh::<D>(nf as usize, s, g as u32);
-                self.int[v * int_stride(D) + 2 * D + s] = nf;
-                // Repoint g's link from v to nf.
-                let slot = self
-                    .neigh_d::<D>(g)
-                    .iter()
-                    .position(|&x| x as usize == v)
-                    .ok_or_else(|| topology("horizon facet does not link back"))?;
-                self.set_neigh::<D>(g, slot, nf);
-                self.new_facets.push((nf, v as u32, s as u32));
             }
         }
+        let clear = self.ambiguous.is_empty();
+        if D < 3 || self.slots() >= (1 << 29) || self.force_walk {
+            return Ok((self.link_by_walk::<D>()?, clear));
+        }
+        if self.link_by_ridge_sums::<D>(pts.len() / D) {
+            return Ok((true, clear));
+        }
+        // Two ridges' sums collided (or the horizon is not a sphere): relink exactly.
+        self.unlink_new_facets::<D>();
         if let Some(bits) = ridge_key_bits(pts.len() / D, D) {
-            if self.slots() < (1 << 29) && !self.force_walk {
-                let linked = self.link_by_ridge_table::<D>(bits);
-                return Ok((linked, self.ambiguous.is_empty()));
+            return Ok((self.link_by_ridge_table::<D>(bits), clear));
+        }
+        Ok((self.link_by_walk::<D>()?, clear))
+    }
+
+    /// Clears the links of the new facets across their ridges through the apex (before a
+    /// second linking pass; the horizon ridges keep their hidden neighbours).
+    fn unlink_new_facets<const D: usize>(&mut self) {
+        for k in 0..self.new_facets.len() {
+            let (nf, _, s) = self.new_facets[k];
+            for t in 0..D {
+                if t != s as usize {
+                    self.set_neigh::<D>(nf as usize, t, NONE);
+                }
             }
         }
-        Ok((self.link_by_walk::<D>()?, self.ambiguous.is_empty()))
+    }
+
+    /// [`Self::link_by_ridge_table`] keyed on the sum (mod 2^64) of the ridge's `d - 2`
+    /// non-apex vertices' fixed pseudo-random values ([`Self::vertex_hash`]): the keys of a
+    /// new facet's `d - 1` ridges are its horizon vertices' total less one term each, with no
+    /// sorting or packing. Equal keys of different ridges are not ruled out, but always seen:
+    /// every ridge is looked up exactly twice, so two ridges on one key make a third lookup
+    /// meet an entry already matched, and the pass fails; then (as for a horizon that is not a
+    /// sphere) the caller relinks the step with the exact keys. `true`: every ridge met its
+    /// partner and no entry was met a third time.
+    fn link_by_ridge_sums<const D: usize>(&mut self, n: usize) -> bool {
+        if self.vertex_hash.len() < n {
+            let from = self.vertex_hash.len() as u64;
+            self.vertex_hash.extend((from..n as u64).map(splitmix64));
+        }
+        let per = D - 1;
+        let lookups = self.new_facets.len() * per;
+        let cap = (lookups + 2).next_power_of_two().max(16);
+        if self.ridges.len() < cap {
+            self.ridges.resize(cap, RidgeEntry::default());
+        }
+        let mask = cap - 1;
+        let shift = 64 - mask.count_ones();
+        self.ridge_gen += 1;
+        if self.ridge_gen >= 1 << 30 {
+            self.ridges.iter_mut().for_each(|e| e.meta = 0);
+            self.ridge_gen = 1;
+        }
+        let gen = self.ridge_gen;
+        let table = &mut self.ridges[..cap];
+        let int = &mut self.int;
+        let ib = self.ib;
+        let hashes = &self.vertex_hash[..n];
+        #[cfg(test)]
+        let colliding = self.colliding_hashes;
+        let mut matched = 0usize;
+        let mut bad = false;
+        for &(f1, _, s) in &self.new_facets {
+            let (f1, s) = (f1 as usize, s as usize);
+            let base = ib + f1 * int_stride(D);
+            let fv: [u32; D] = int[base..base + D].try_into().expect("D vertex slots");
+            let mut hv = [0u64; D];
+            let mut total = 0u64;
+            for (t, &x) in fv.iter().enumerate() {
+                hv[t] = hashes[x as usize];
+                #[cfg(test)]
+                if colliding {
+                    hv[t] = 1;
+                }
+                total = total.wrapping_add(hv[t]);
+            }
+            // The apex's term out: the horizon ridge's vertices.
+            total = total.wrapping_sub(hv[s]);
+            // The slots but the apex's, without a branch on `s`.
+            for i in 0..D - 1 {
+                let t = i + usize::from(i >= s);
+                let key = total.wrapping_sub(hv[t]);
+                let code = ((f1 as u32) << 3) | t as u32;
+                let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift) as usize;
+                loop {
+                    let e = &mut table[h & mask];
+                    if e.meta >> 2 != gen {
+                        *e = RidgeEntry {
+                            key,
+                            first: code,
+                            meta: (gen << 2) | 1,
+                        };
+                        break;
+                    }
+                    if e.key == key {
+                        if e.meta & 3 == 1 {
+                            let other = e.first;
+                            e.meta = (gen << 2) | 2;
+                            matched += 1;
+                            int[base + D + t] = other >> 3;
+                            int[ib
+                                + (other >> 3) as usize * int_stride(D)
+                                + D
+                                + (other & 7) as usize] = code >> 3;
+                        } else {
+                            bad = true;
+                        }
+                        break;
+                    }
+                    h += 1;
+                }
+            }
+        }
+        !bad && 2 * matched == lookups
     }
 
     /// Links the new facets to each other: the neighbour of new facet F1 (from visible v,
@@ -702,6 +1010,12 @@ impl Arena {
     /// slot of the other vertex outside K. `false` when the horizon is not a sphere.
     fn link_by_walk<const D: usize>(&mut self) -> Result<bool, HullError> {
         let vis = (self.stamp << 1) | 1;
+        if self.walk_new.len() < self.slots() * D {
+            self.walk_new.resize(self.slots() * D, NONE);
+        }
+        for &(nf, v, s) in &self.new_facets {
+            self.walk_new[v as usize * D + s as usize] = nf;
+        }
         for k in 0..self.new_facets.len() {
             let (f1, v, s) = self.new_facets[k];
             let (f1, v, s) = (f1 as usize, v as usize, s as usize);
@@ -729,7 +1043,7 @@ impl Arena {
                         .iter()
                         .position(|&x| x as usize == cur)
                         .ok_or_else(|| topology("visible facet does not link back"))?;
-                    let kv = self.int[cur * int_stride(D) + keep];
+                    let kv = self.int[self.ib + cur * int_stride(D) + keep];
                     let kslot = self
                         .verts_d::<D>(next)
                         .iter()
@@ -833,13 +1147,14 @@ impl Arena {
         let gen = self.ridge_gen;
         let table = &mut self.ridges[..cap];
         let int = &mut self.int;
+        let ib = self.ib;
         let mut matched = 0usize;
         let mut bad = false;
         for &(f1, _, s) in &self.new_facets {
             let (f1, s) = (f1 as usize, s as usize);
             // The horizon ridge's vertices as `vertex << 8 | slot` (the apex slot skipped,
             // branch-free), sorted by an odd-even transposition network.
-            let base = f1 * int_stride(D);
+            let base = ib + f1 * int_stride(D);
             let fv: [u32; D] = int[base..base + D].try_into().expect("D vertex slots");
             let mut r = [0u64; D];
             let mut c = 0;
@@ -887,8 +1202,10 @@ impl Arena {
                             e.meta = (gen << 2) | 2;
                             matched += 1;
                             int[base + D + (code & 7) as usize] = other >> 3;
-                            int[(other >> 3) as usize * int_stride(D) + D + (other & 7) as usize] =
-                                code >> 3;
+                            int[ib
+                                + (other >> 3) as usize * int_stride(D)
+                                + D
+                                + (other & 7) as usize] = code >> 3;
                         } else {
                             bad = true;
                         }
@@ -1054,7 +1371,7 @@ impl Arena {
     /// Sets neighbour `slot` of facet `f` (runtime dimension).
     pub(super) fn link(&mut self, f: usize, slot: usize, g: u32) {
         let d = self.dim;
-        self.int[f * int_stride(d) + d + slot] = g;
+        self.int[self.ib + f * int_stride(d) + d + slot] = g;
     }
 
     /// Alive facet slots, ascending.
@@ -1094,21 +1411,24 @@ impl Arena {
                 continue;
             }
             if w != f {
-                self.int.copy_within(f * si..(f + 1) * si, w * si);
-                self.real.copy_within(f * sr..(f + 1) * sr, w * sr);
+                let ib = self.ib;
+                self.int
+                    .copy_within(ib + f * si..ib + (f + 1) * si, ib + w * si);
+                let rb = self.rb;
+                self.real
+                    .copy_within(rb + f * sr..rb + (f + 1) * sr, rb + w * sr);
                 self.outside.swap(w, f);
                 self.marks[w] = self.marks[f];
                 self.live[w] = true;
             }
             for slot in 0..d {
-                let g = self.int[w * si + d + slot];
-                self.int[w * si + d + slot] = map[g as usize];
+                let g = self.int[self.ib + w * si + d + slot];
+                self.int[self.ib + w * si + d + slot] = map[g as usize];
             }
-            self.int[w * si + 2 * d..w * si + 3 * d].fill(NONE);
             w += 1;
         }
-        self.int.truncate(next * si);
-        self.real.truncate(next * sr);
+        self.int.truncate(self.ib + next * si);
+        self.real.truncate(self.rb + next * sr);
         self.marks.truncate(next);
         self.live.truncate(next);
         self.free.clear();
