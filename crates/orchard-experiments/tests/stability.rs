@@ -404,7 +404,7 @@ fn a_grip_pinned_where_its_servos_settled_carries_the_same_forces() {
     let all: Vec<usize> = (0..held.problem().contacts().len()).collect();
     let u = held.reference();
     let pinned = held
-        .solve_at(&all, [0.0; 6], u.as_slice(), held.grip().history())
+        .solve_at(&all, [0.0; 6], u.as_slice(), &held.grip().history())
         .unwrap();
     assert!(pinned.status.holds(), "{}", pinned.status);
     let weight = held.mass() * 9.81;
@@ -421,7 +421,7 @@ fn a_grip_pinned_where_its_servos_settled_carries_the_same_forces() {
     }
     // A wrong number of positions is an error naming them.
     let err = held
-        .solve_at(&all, [0.0; 6], &u.as_slice()[1..], held.grip().history())
+        .solve_at(&all, [0.0; 6], &u.as_slice()[1..], &held.grip().history())
         .unwrap_err();
     assert!(err.to_string().contains('u'), "{err}");
 }

@@ -4,8 +4,11 @@ use divan::{black_box, Bencher};
 use nalgebra::{Point3, Rotation3, Vector3};
 use orchard_contact::{Contact, ContactModel};
 use orchard_grasp::quality::{grasp_quality, QualityOptions};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+
+#[path = "../tests/common/citrus.rs"]
+mod citrus;
 
 fn main() {
     divan::main();
@@ -29,46 +32,17 @@ fn spread(n: usize, model: ContactModel) -> Vec<Contact> {
 }
 
 /// Grasps of the benchmark sets: `SET` grasps of `n` contacts drawn uniformly on a 61 mm
-/// citrus (radius 30.5 mm) within `max_polar` of the palm direction (`PI`: the whole sphere;
-/// smaller: an enveloping grasp from one side), inward normals, seeded.
+/// citrus within `max_polar` of the palm direction (`citrus::citrus_grasp`), seeded.
 const SET: usize = 16;
 fn random_set(n: usize, max_polar: f64, model: ContactModel) -> Vec<Vec<Contact>> {
     let mut rng = ChaCha8Rng::seed_from_u64(2026);
     (0..SET)
-        .map(|_| {
-            (0..n)
-                .map(|_| {
-                    let c = 1.0 - rng.random_range(0.0..1.0) * (1.0 - max_polar.cos());
-                    let s = (1.0 - c * c).sqrt();
-                    let a = rng.random_range(0.0..std::f64::consts::TAU);
-                    let d = Vector3::new(s * a.cos(), s * a.sin(), -c);
-                    Contact::new(Point3::from(d * 0.0305), -d, model).unwrap()
-                })
-                .collect()
-        })
+        .map(|_| citrus::citrus_grasp(&mut rng, n, max_polar, model))
         .collect()
 }
 
 fn models() -> [(&'static str, ContactModel); 3] {
-    [
-        ("point", ContactModel::Point { mu: 0.4 }),
-        (
-            "soft",
-            ContactModel::Soft {
-                mu: 0.4,
-                e_n: 0.004,
-            },
-        ),
-        (
-            "patch",
-            ContactModel::Patch {
-                mu: 0.4,
-                e_n: 0.004,
-                a: 0.005,
-                rolling_factor: 1.0,
-            },
-        ),
-    ]
+    citrus::benchmark_models()
 }
 
 /// epsilon_l1 and volume (the full L1 hull), 13 contacts, 8-edge cones.

@@ -333,14 +333,24 @@ pub struct CompliantGrip {
     offsets: Vec<usize>,
     #[serde(skip)]
     pairs: Vec<HertzPair>,
+    /// Per contact, the slip the grip leaves ([`GripHistory::slip`]).
     #[serde(skip)]
-    history: GripHistory,
+    slip: Vec<[f64; 6]>,
+    /// The external wrench the grip balanced, O.
+    #[serde(skip)]
+    wrench: [f64; 6],
 }
 
 impl CompliantGrip {
     /// The slip and state this grip leaves for the next load ([`compliant_grip_after`]).
-    pub fn history(&self) -> &GripHistory {
-        &self.history
+    pub fn history(&self) -> GripHistory {
+        GripHistory {
+            slip: self.slip.clone(),
+            normal_force: self.contacts.iter().map(|c| c.normal_force).collect(),
+            object_displacement: self.object_displacement,
+            actuator_deflection: self.actuator_deflection.clone(),
+            wrench: self.wrench,
+        }
     }
     /// The linear response at the solution (`None` when the loaded contacts do not restrain
     /// the object: `G K_t G^T` singular).
@@ -549,15 +559,10 @@ fn solve(
     let mut sigma = DVector::zeros(m);
     let mut w_before = Vector6::zeros();
     if let Some(h) = history {
-        if h.slip.len() != contacts.len() || h.normal_force.len() != contacts.len() {
+        if h.slip.len() != contacts.len() {
             return Err(GraspError::invalid(
                 "history.slip",
-                format!(
-                    "{} slips and {} normal forces for {} contacts",
-                    h.slip.len(),
-                    h.normal_force.len(),
-                    contacts.len()
-                ),
+                format!("{} slips for {} contacts", h.slip.len(), contacts.len()),
             ));
         }
         check_len("history.actuator_deflection", &h.actuator_deflection, n_act)?;
@@ -659,23 +664,10 @@ fn solve(
         z
     };
     let mut z = start();
-    // The fraction of the external wrench `w` applied (1 but on the load path below); after an
-    // earlier grip, the fraction of the way from its wrench to `w`.
+    // The fraction of the way from the earlier grip's wrench (none: zero) to `w` that is
+    // applied (1 but on the load path below).
     let load = std::cell::Cell::new(1.0f64);
-    let applied = |r: usize| -> f64 {
-        if history.is_some() {
-            w_before[r] + load.get() * (w[r] - w_before[r])
-        } else {
-            load.get() * w[r]
-        }
-    };
-    let applied_norm = || -> f64 {
-        if history.is_some() {
-            Vector6::from_fn(|r, _| applied(r)).norm()
-        } else {
-            load.get() * w.norm()
-        }
-    };
+    let applied = |r: usize| -> f64 { w_before[r] + load.get() * (w[r] - w_before[r]) };
     // The contact forces and residual at `z`; with `want_tangent`, also the contacts' tangent
     // stiffness (block diagonal, one block per contact; an empty matrix otherwise: the line
     // search needs only the residual).
@@ -801,12 +793,11 @@ fn solve(
     } else {
         &[(true, 0.0), (false, 1.0)]
     };
-    let moves = if history.is_some() {
-        (w - w_before).norm() > 0.0
+    let attempts: &[&[(bool, f64)]] = if (w - w_before).norm() > 0.0 {
+        &[direct, path]
     } else {
-        w.norm() > 0.0
+        &[direct]
     };
-    let attempts: &[&[(bool, f64)]] = if moves { &[direct, path] } else { &[direct] };
     'attempts: for (attempt, stages) in attempts.iter().enumerate() {
         for &(restart, fraction) in stages.iter() {
             if restart {
@@ -828,7 +819,8 @@ fn solve(
                         .iter()
                         .map(|&(off, _, kn)| lambda[off + kn])
                         .sum();
-                    let target = options.tolerance * 1f64.max(applied_norm()).max(sum_fn);
+                    let applied_norm = Vector6::from_fn(|r, _| applied(r)).norm();
+                    let target = options.tolerance * 1f64.max(applied_norm).max(sum_fn);
                     let phi = merit(&grad);
                     if phi <= target {
                         converged = true;
@@ -1070,17 +1062,6 @@ fn solve(
             out
         })
         .collect();
-    let history = GripHistory {
-        slip,
-        normal_force: layout
-            .contacts
-            .iter()
-            .map(|&(off, _, kn)| lambda[off + kn])
-            .collect(),
-        object_displacement: std::array::from_fn(|r| z[r]),
-        actuator_deflection: z.rows(6, n_act).iter().copied().collect(),
-        wrench: std::array::from_fn(|r| w[r]),
-    };
     let joint_torques = hand.jacobian.transpose() * &lambda;
     let actuator_torques = ja.transpose() * &lambda;
     Ok(CompliantGrip {
@@ -1101,7 +1082,8 @@ fn solve(
         offsets: layout.contacts.iter().map(|c| c.0).collect(),
         models: layout.models,
         pairs,
-        history,
+        slip,
+        wrench: std::array::from_fn(|r| w[r]),
     })
 }
 

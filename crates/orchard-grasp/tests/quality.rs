@@ -18,6 +18,9 @@ use rand_chacha::ChaCha8Rng;
 #[path = "../../orchard-hull/tests/hull_support/mod.rs"]
 mod hull_support;
 use hull_support::{brute_force_min_offset, Pt};
+#[path = "common/citrus.rs"]
+mod citrus;
+use citrus::{benchmark_models, citrus_grasp};
 
 const R: f64 = 0.04;
 
@@ -606,26 +609,6 @@ fn fast_epsilon_equals_full_hull_epsilon_on_random_grasps() {
     );
 }
 
-/// `n` contacts drawn uniformly on a 61 mm citrus within `max_polar` of the palm direction
-/// `-z` (`PI`: anywhere), inward normals, all of one model (the grasps of the `quality`
-/// benchmark's random and enveloping sets).
-fn citrus_grasp(
-    rng: &mut ChaCha8Rng,
-    n: usize,
-    max_polar: f64,
-    model: ContactModel,
-) -> Vec<Contact> {
-    (0..n)
-        .map(|_| {
-            let c = 1.0 - rng.random_range(0.0..1.0) * (1.0 - max_polar.cos());
-            let s = (1.0 - c * c).sqrt();
-            let a = rng.random_range(0.0..std::f64::consts::TAU);
-            let d = Vector3::new(s * a.cos(), s * a.sin(), -c);
-            Contact::new(Point3::from(d * 0.0305), -d, model).unwrap()
-        })
-        .collect()
-}
-
 /// The absolute tolerance of the L1 hull of a grasp's primitive wrenches (8-edge cones).
 fn hull_tolerance(contacts: &[Contact]) -> f64 {
     let prim = primitive_wrenches(contacts, Point3::origin(), 8, None).unwrap();
@@ -645,24 +628,12 @@ fn hull_tolerance(contacts: &[Contact]) -> f64 {
 /// otherwise 0 with the same signed distance.
 #[test]
 fn nearest_facet_epsilon_equals_the_full_hull_epsilon_for_every_contact_model() {
+    // The benchmark's three models, and two more patches.
+    let [point_model, soft_model, patch_model] = benchmark_models();
     let models = [
-        ("point", point(0.4)),
-        (
-            "soft",
-            ContactModel::Soft {
-                mu: 0.4,
-                e_n: 0.004,
-            },
-        ),
-        (
-            "patch",
-            ContactModel::Patch {
-                mu: 0.4,
-                e_n: 0.004,
-                a: 0.005,
-                rolling_factor: 1.0,
-            },
-        ),
+        point_model,
+        soft_model,
+        patch_model,
         (
             "patch, low friction",
             ContactModel::Patch {

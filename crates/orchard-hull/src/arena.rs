@@ -165,6 +165,48 @@ struct RidgeEntry {
     meta: u32,
 }
 
+/// One ridge lookup of a linking pass ([`Arena::begin_ridge_pass`]): ridge `key` of the new
+/// facet slot `code` (`facet << 3 | slot`). The first sharer leaves its code in the entry
+/// (`Some(false)`); the second links both facets across the ridge, their neighbour slots in
+/// the integer records `int` (from `ib`), and marks the entry matched (`Some(true)`); a third
+/// sharer is `None` (the horizon is not a sphere, or two ridges share a key).
+#[inline(always)]
+fn meet_ridge<const D: usize>(
+    table: &mut [RidgeEntry],
+    shift: u32,
+    gen: u32,
+    key: u64,
+    code: u32,
+    int: &mut [u32],
+    ib: usize,
+) -> Option<bool> {
+    let mask = table.len() - 1;
+    let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift) as usize;
+    loop {
+        let e = &mut table[h & mask];
+        if e.meta >> 2 != gen {
+            *e = RidgeEntry {
+                key,
+                first: code,
+                meta: (gen << 2) | 1,
+            };
+            return Some(false);
+        }
+        if e.key == key {
+            if e.meta & 3 != 1 {
+                return None;
+            }
+            let other = e.first;
+            e.meta = (gen << 2) | 2;
+            let slot = |c: u32| ib + (c >> 3) as usize * int_stride(D) + D + (c & 7) as usize;
+            int[slot(code)] = other >> 3;
+            int[slot(other)] = code >> 3;
+            return Some(true);
+        }
+        h += 1;
+    }
+}
+
 /// The hyperplane through `verts` by a Householder QR of their edges, its normal written to
 /// `normal` and oriented away from `interior`; returns its offset (the mean over the vertices).
 #[cold]
@@ -914,6 +956,24 @@ impl Arena {
         }
     }
 
+    /// Prepares a linking pass of `lookups` ridge lookups: the first `cap` entries of the ridge
+    /// table (a power of two at least `lookups + 2`; only those are used, so a small step stays
+    /// in cache) are emptied by a new generation. Returns `(cap, shift, gen)`, `shift` turning
+    /// a 64-bit hash into an index below `cap`.
+    fn begin_ridge_pass(&mut self, lookups: usize) -> (usize, u32, u32) {
+        let cap = (lookups + 2).next_power_of_two().max(16);
+        if self.ridges.len() < cap {
+            self.ridges.resize(cap, RidgeEntry::default());
+        }
+        let shift = 64 - (cap - 1).count_ones();
+        self.ridge_gen += 1;
+        if self.ridge_gen >= 1 << 30 {
+            self.ridges.iter_mut().for_each(|e| e.meta = 0);
+            self.ridge_gen = 1;
+        }
+        (cap, shift, self.ridge_gen)
+    }
+
     /// [`Self::link_by_ridge_table`] keyed on the sum (mod 2^64) of the ridge's `d - 2`
     /// non-apex vertices' fixed pseudo-random values ([`Self::vertex_hash`]): the keys of a
     /// new facet's `d - 1` ridges are its horizon vertices' total less one term each, with no
@@ -927,20 +987,8 @@ impl Arena {
             let from = self.vertex_hash.len() as u64;
             self.vertex_hash.extend((from..n as u64).map(splitmix64));
         }
-        let per = D - 1;
-        let lookups = self.new_facets.len() * per;
-        let cap = (lookups + 2).next_power_of_two().max(16);
-        if self.ridges.len() < cap {
-            self.ridges.resize(cap, RidgeEntry::default());
-        }
-        let mask = cap - 1;
-        let shift = 64 - mask.count_ones();
-        self.ridge_gen += 1;
-        if self.ridge_gen >= 1 << 30 {
-            self.ridges.iter_mut().for_each(|e| e.meta = 0);
-            self.ridge_gen = 1;
-        }
-        let gen = self.ridge_gen;
+        let lookups = self.new_facets.len() * (D - 1);
+        let (cap, shift, gen) = self.begin_ridge_pass(lookups);
         let table = &mut self.ridges[..cap];
         let int = &mut self.int;
         let ib = self.ib;
@@ -970,33 +1018,10 @@ impl Arena {
                 let t = i + usize::from(i >= s);
                 let key = total.wrapping_sub(hv[t]);
                 let code = ((f1 as u32) << 3) | t as u32;
-                let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift) as usize;
-                loop {
-                    let e = &mut table[h & mask];
-                    if e.meta >> 2 != gen {
-                        *e = RidgeEntry {
-                            key,
-                            first: code,
-                            meta: (gen << 2) | 1,
-                        };
-                        break;
-                    }
-                    if e.key == key {
-                        if e.meta & 3 == 1 {
-                            let other = e.first;
-                            e.meta = (gen << 2) | 2;
-                            matched += 1;
-                            int[base + D + t] = other >> 3;
-                            int[ib
-                                + (other >> 3) as usize * int_stride(D)
-                                + D
-                                + (other & 7) as usize] = code >> 3;
-                        } else {
-                            bad = true;
-                        }
-                        break;
-                    }
-                    h += 1;
+                match meet_ridge::<D>(table, shift, gen, key, code, int, ib) {
+                    Some(true) => matched += 1,
+                    Some(false) => {}
+                    None => bad = true,
                 }
             }
         }
@@ -1132,19 +1157,7 @@ impl Arena {
     fn link_by_ridge_table<const D: usize>(&mut self, bits: u32) -> bool {
         let per = D - 1;
         let lookups = self.new_facets.len() * per;
-        let cap = (lookups + 2).next_power_of_two().max(16);
-        if self.ridges.len() < cap {
-            self.ridges.resize(cap, RidgeEntry::default());
-        }
-        // Only the first `cap` entries are used, so a small step stays in cache.
-        let mask = cap - 1;
-        let shift = 64 - mask.count_ones();
-        self.ridge_gen += 1;
-        if self.ridge_gen >= 1 << 30 {
-            self.ridges.iter_mut().for_each(|e| e.meta = 0);
-            self.ridge_gen = 1;
-        }
-        let gen = self.ridge_gen;
+        let (cap, shift, gen) = self.begin_ridge_pass(lookups);
         let table = &mut self.ridges[..cap];
         let int = &mut self.int;
         let ib = self.ib;
@@ -1185,33 +1198,10 @@ impl Arena {
                 // For skip = 0 the shift can reach 64, but then the prefix is 0.
                 let key = prefix[skip].wrapping_shl(bits * (per - 1 - skip) as u32) | suffix[skip];
                 let code = ((f1 as u32) << 3) | (r[skip] & 0xff) as u32;
-                let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift) as usize;
-                loop {
-                    let e = &mut table[h & mask];
-                    if e.meta >> 2 != gen {
-                        *e = RidgeEntry {
-                            key,
-                            first: code,
-                            meta: (gen << 2) | 1,
-                        };
-                        break;
-                    }
-                    if e.key == key {
-                        if e.meta & 3 == 1 {
-                            let other = e.first;
-                            e.meta = (gen << 2) | 2;
-                            matched += 1;
-                            int[base + D + (code & 7) as usize] = other >> 3;
-                            int[ib
-                                + (other >> 3) as usize * int_stride(D)
-                                + D
-                                + (other & 7) as usize] = code >> 3;
-                        } else {
-                            bad = true;
-                        }
-                        break;
-                    }
-                    h += 1;
+                match meet_ridge::<D>(table, shift, gen, key, code, int, ib) {
+                    Some(true) => matched += 1,
+                    Some(false) => {}
+                    None => bad = true,
                 }
             }
         }

@@ -862,6 +862,8 @@ struct Built {
     /// The expected contacts that the closing did not make (only when they were not required:
     /// otherwise their absence is the failure).
     formation: Option<PlanStatus>,
+    /// The hand's kinematics at the closed configuration.
+    kin: KinematicsData,
 }
 
 fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) -> Evaluation {
@@ -870,12 +872,13 @@ fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) ->
         closing,
         contacts,
         problem,
+        kin,
         ..
     } = match close_and_build(ctx, hand_from_object, true) {
         Ok(b) => b,
         Err(failed) => return *failed,
     };
-    let (approach, firm) = approach(ctx, &closing, &contacts);
+    let (approach, firm) = approach(ctx, &kin, &contacts);
     let fail = |status: PlanStatus, closing: Closing, contacts: Vec<TouchContact>| Evaluation {
         status,
         score: f64::NEG_INFINITY,
@@ -924,16 +927,14 @@ fn evaluate(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>, full: bool) ->
 /// contact that the synergy moves, the least of each finger's best `v . n / |v|` (`v` the
 /// contact point's velocity in H per unit of synergy, `n` the inward normal), and whether it
 /// reaches [`PlanOptions::min_approach_cosine`] (true when no moving finger touches).
-fn approach(ctx: &Context<'_>, closing: &Closing, contacts: &[TouchContact]) -> (f64, bool) {
+fn approach(ctx: &Context<'_>, kin: &KinematicsData, contacts: &[TouchContact]) -> (f64, bool) {
     let model = ctx.model;
-    let mut kin = KinematicsData::new(model);
-    forward_kinematics(model, &mut kin, &closing.joint_positions);
     let synergy = ctx.target.synergy.as_dvector();
     let mut jac = nalgebra::Matrix6xX::zeros(model.actuator_count());
     let mut best: Vec<Option<f64>> = vec![None; model.fingers().len()];
     for c in contacts {
         let Some(f) = c.finger else { continue };
-        if point_jacobian_actuators(model, &kin, c.link, &c.point_link, &mut jac).is_err() {
+        if point_jacobian_actuators(model, kin, c.link, &c.point_link, &mut jac).is_err() {
             continue;
         }
         let v = jac.fixed_rows::<3>(0) * synergy;
@@ -1068,6 +1069,7 @@ fn close_and_build(
         contacts,
         problem,
         formation,
+        kin,
     })
 }
 

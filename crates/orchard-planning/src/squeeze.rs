@@ -246,7 +246,7 @@ pub fn hold_cases(
                 problem,
                 &c,
                 &options.grip,
-                weight.history(),
+                &weight.history(),
             )?)
         })
         .collect()

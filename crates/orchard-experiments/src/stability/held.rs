@@ -136,20 +136,9 @@ impl HeldGrasp {
         keep: &[usize],
         friction_scale: f64,
     ) -> Result<CompliantGrip, ExperimentError> {
-        self.solve_under(keep, friction_scale, [0.0; 6])
-    }
-
-    /// [`HeldGrasp::solve`] with the extra wrench `extra_wrench` (O, about the centre of mass,
-    /// N and N m) on the object besides its weight.
-    pub fn solve_under(
-        &self,
-        keep: &[usize],
-        friction_scale: f64,
-        extra_wrench: [f64; 6],
-    ) -> Result<CompliantGrip, ExperimentError> {
         solve_grip(
             &self.problem,
-            &self.command(extra_wrench),
+            &self.command([0.0; 6]),
             &self.options.grip,
             keep,
             friction_scale,
@@ -356,7 +345,7 @@ fn settled(
     if !grip.status.holds() {
         return Ok(grip);
     }
-    let again = compliant_grip_after(problem, command, options, grip.history())?;
+    let again = compliant_grip_after(problem, command, options, &grip.history())?;
     Ok(if again.status.holds() { again } else { grip })
 }
 
@@ -517,7 +506,7 @@ pub(crate) fn slide(
     w_d: &DVector<f64>,
 ) -> Result<Result<(LinearGrip, SlipEvent), String>, ExperimentError> {
     let extra: [f64; 6] = std::array::from_fn(|k| w_d[k]);
-    let new = held.solve_at(&grip.keep, extra, u, grip.grip.history())?;
+    let new = held.solve_at(&grip.keep, extra, u, &grip.grip.history())?;
     if !new.status.holds() {
         return Ok(Err(format!(
             "re-solved with sliding, the grip {}",

@@ -203,7 +203,7 @@ pub(crate) fn resolve_after_slip(
     mut keep: Vec<usize>,
     mut slipping: Vec<usize>,
 ) -> Result<Result<LinearGrip, String>, ExperimentError> {
-    let mut history = from.history().clone();
+    let mut history = from.history();
     loop {
         let kept: Vec<usize> = (0..keep.len()).filter(|k| !slipping.contains(k)).collect();
         keep = kept.iter().map(|&k| keep[k]).collect();
@@ -214,7 +214,7 @@ pub(crate) fn resolve_after_slip(
             .subset(&kept)
             .ok_or_else(|| ExperimentError::invalid("slipping", "a contact index out of range"))?;
         let grip = held.solve_after(&keep, [0.0; 6], &history)?;
-        history = grip.history().clone();
+        history = grip.history();
         match &grip.status {
             CompliantGripStatus::Slips { .. } => {
                 slipping = grip

@@ -544,7 +544,7 @@ fn a_pad_that_slid_keeps_its_slip_when_the_load_is_taken_off() {
     for k in 0..6 {
         off.extra_wrench[k] = -weight[k];
     }
-    let unloaded = compliant_grip_after(&p, &off, &sliding(), loaded.history()).unwrap();
+    let unloaded = compliant_grip_after(&p, &off, &sliding(), &loaded.history()).unwrap();
     assert_eq!(unloaded.status, CompliantGripStatus::Holds, "{unloaded:?}");
     for c in &unloaded.contacts {
         let t = c.wrench[0].hypot(c.wrench[1]);
@@ -571,7 +571,7 @@ fn a_grip_continued_under_its_own_load_balances_it_with_the_same_forces() {
         let cmd = command(2, 0.1);
         let first = compliant_grip(&p, &cmd, &sliding()).unwrap();
         assert!(first.status.holds(), "{}", first.status);
-        let again = compliant_grip_after(&p, &cmd, &sliding(), first.history()).unwrap();
+        let again = compliant_grip_after(&p, &cmd, &sliding(), &first.history()).unwrap();
         assert!(again.status.holds(), "{}", again.status);
         let weight = p.external_wrench().unwrap();
         for (a, b) in first.contacts.iter().zip(&again.contacts) {
@@ -604,7 +604,7 @@ fn a_history_of_another_grasp_is_an_error_naming_it() {
     let short = grip.history().subset(&[0]).unwrap();
     let err = compliant_grip_after(&p, &command(2, 0.1), &sliding(), &short).unwrap_err();
     assert!(err.to_string().contains("history.slip"), "{err}");
-    let mut bad = grip.history().clone();
+    let mut bad = grip.history();
     bad.actuator_deflection.push(0.0);
     let err = compliant_grip_after(&p, &command(2, 0.1), &sliding(), &bad).unwrap_err();
     assert!(
