@@ -11,10 +11,13 @@
 //! planner's placement search works from there.
 //!
 //! # Forces per site
-//! [`site_forces`] is the one place the model's forces per Table 3 site come from: today the
-//! normal forces of the plan's static grip (the analysis' contact forces under the weight,
-//! least total normal force), summed per finger and segment over the contacts of that site;
-//! contacts on segments without a sensor (the knuckle, the index middle phalanx, ...) are
+//! [`site_forces`] is the one place the model's forces per Table 3 site come from: the normal
+//! forces of the plan's held grip under the weight (the squeezed, servo-held grip that the
+//! plan judges, `orchard_planning::squeeze`: what a force sensor under a pad of a real
+//! position-servoed hand reads), summed per finger and segment over the contacts of that site;
+//! a plan without a held grip (the lightest-grip model, or a grasp that was not held) gives
+//! its static grip's forces (least total normal force) instead. Contacts on segments without
+//! a sensor (the knuckle, the index middle phalanx, ...) are
 //! reported as `unmatched`. A site the model does not touch carries 0 N.
 //!
 //! # Comparison
@@ -63,7 +66,7 @@ pub fn site_forces(plan: &GraspPlan, table: &Table3) -> SiteForces {
     let mut per_site = vec![0.0; table.sites().len()];
     let mut unmatched = Vec::new();
     for c in &plan.contacts {
-        let f = c.normal_force.unwrap_or(0.0);
+        let f = c.held_normal_force.or(c.normal_force).unwrap_or(0.0);
         let site = table.sites().iter().position(|s| {
             s.finger.as_deref() == c.finger.as_deref() && s.segment.name() == c.segment.name()
         });
@@ -185,7 +188,7 @@ impl Table3Report {
 }
 
 /// What the model's forces are, in words (the report's `force_source`).
-pub const FORCE_SOURCE: &str = "normal forces of each plan's static grip under the weight (least total normal force within friction and stall torques), summed per Table 3 site";
+pub const FORCE_SOURCE: &str = "normal forces of each plan's held (squeezed) grip under the weight, or of its static grip (least total normal force within friction and stall torques) where the plan has no held grip, summed per Table 3 site";
 
 /// Places `object` for `gesture` with its long axis along y_H (toward the palm; see the module
 /// docs) and plans it.

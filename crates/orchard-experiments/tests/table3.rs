@@ -28,10 +28,15 @@ fn table3_reports_the_paper_numbers_confirm_its_observations_and_pinches_cannot_
     assert_eq!(r.gestures.len(), 4);
     assert_eq!(r.plans.len(), 4);
 
-    // Every contact's normal force lands in exactly one site or in `unmatched`.
+    // Every contact's normal force (of the held grip where the plan has one, else of the
+    // static grip) lands in exactly one site or in `unmatched`.
     for (row, plan) in r.gestures.iter().zip(&r.plans) {
         assert_eq!(row.sites.len(), 13);
-        let contacts: f64 = plan.contacts.iter().filter_map(|c| c.normal_force).sum();
+        let contacts: f64 = plan
+            .contacts
+            .iter()
+            .filter_map(|c| c.held_normal_force.or(c.normal_force))
+            .sum();
         let sites: f64 = row.sites.iter().map(|s| s.model_n).sum();
         let other: f64 = row.unmatched.iter().map(|(_, f)| f).sum();
         assert!((contacts - sites - other).abs() < 1e-9, "{}", row.gesture);

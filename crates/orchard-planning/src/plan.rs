@@ -705,7 +705,10 @@ fn still_finger_objects(
 /// gesture that holds the object against the palm, the object moves along the palm's normal
 /// until it touches the palm; for every still finger expected to touch, along that finger's
 /// normal until it touches it (then onto the palm again, twice, so that both hold within the
-/// touch band when the normals are not orthogonal).
+/// touch band when the normals are not orthogonal). An object moved onto the palm rests on
+/// whatever it meets there: one centred past the palm's edge is moved along the edge's
+/// oblique normal and can end inside a finger's proximal phalanx, so it is pushed back out of
+/// every link of the open hand ([`clear_of_preshape`]) and rests on the hand.
 fn place(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>) -> Isometry3<f64> {
     let mut pose = *hand_from_object;
     let palm = ctx.target.palm_contact;
@@ -719,6 +722,9 @@ fn place(ctx: &Context<'_>, hand_from_object: &Isometry3<f64>) -> Isometry3<f64>
                 pose = onto(ctx, &pose, ctx.geometry.palm_objects());
             }
         }
+    }
+    if palm {
+        pose = clear_of_preshape(ctx, &pose);
     }
     pose
 }

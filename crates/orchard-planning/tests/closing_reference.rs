@@ -47,6 +47,35 @@ fn kind(s: &ActuatorStop) -> Kind {
     }
 }
 
+/// How fast the nearest of `link`'s collision objects closes on the object per unit travel of
+/// actuator `a` at `u` (m/rad, central differences of the signed distance).
+fn approach_rate(
+    model: &HandModel,
+    geometry: &GeometryModel,
+    oracle: &mut GeometryOracle<'_>,
+    u: &ActuatorVector,
+    a: usize,
+    link: &str,
+) -> f64 {
+    let id = model.link_id(link).expect("a link of the model");
+    let objects: Vec<usize> = (0..geometry.len())
+        .filter(|&i| geometry.objects()[i].link == id)
+        .collect();
+    let mut gap = |du: f64| {
+        let mut v = u.clone();
+        v[a] += du;
+        let mut kin = KinematicsData::new(model);
+        forward_kinematics(model, &mut kin, &model.joints_from_actuators(&v));
+        oracle.update(&kin.hand_from_link);
+        objects
+            .iter()
+            .map(|&i| oracle.proximity(i).distance())
+            .fold(f64::INFINITY, f64::min)
+    };
+    let h = 1e-4;
+    ((gap(-h) - gap(h)) / (2.0 * h)).abs()
+}
+
 /// The fixed-step reference closing: final actuator positions and stop kinds.
 fn reference_closing(
     model: &HandModel,
@@ -202,8 +231,11 @@ fn closing_each_table2_gesture_stops_where_a_fixed_fine_step_reference_stops() {
         // The nominal placement, and for a pinch and an enveloping grasp an offset of the
         // search's size.
         let mut offsets = vec![Vector3::zeros()];
-        if ["a", "e"].contains(&row.group.as_str()) {
-            offsets.push(Vector3::new(-0.003, 0.004, -0.004));
+        match row.group.as_str() {
+            "a" => offsets.push(Vector3::new(-0.003, 0.004, -0.004)),
+            // Off the palm the fruit rests on (-y_H) and the thumb below it (-z_H).
+            "e" => offsets.push(Vector3::new(0.003, -0.004, 0.004)),
+            _ => {}
         }
         for offset in offsets {
             let mut pose = target.nominal_hand_from_object;
@@ -244,9 +276,37 @@ fn closing_each_table2_gesture_stops_where_a_fixed_fine_step_reference_stops() {
             assert_eq!(kinds_fast, kinds_ref, "{label}");
             for a in 0..model.actuator_count() {
                 // Both stop inside the touch band of 0.1 mm, the reference within one 0.1 mm
-                // step: 0.25 mm of travel at a lever of at least 10 mm.
+                // step: 0.25 mm of approach. In actuator travel that is 0.025 rad at a lever of
+                // 10 mm; where the touching link closes more slowly on the object (a fruit
+                // resting on a proximal phalanx near its joint axis, a grazing pad), it is
+                // 0.25 mm over the link's measured approach rate at the fast stop. A joint
+                // distal to others that stopped elsewhere meets the object elsewhere too: the
+                // differences of the actuators that also move its touching link add on (the
+                // angles of a planar finger chain add up along it).
                 let du = (fast.actuator_positions[a] - u_ref[a]).abs();
-                assert!(du <= 0.025, "{label}: actuator {a} differs by {du}");
+                let bound = match &fast.stops[a] {
+                    ActuatorStop::Touch { link } => {
+                        let rate = approach_rate(
+                            &model,
+                            &geometry,
+                            &mut oracle,
+                            &fast.actuator_positions,
+                            a,
+                            link,
+                        );
+                        let id = model.link_id(link).expect("a link of the model");
+                        let upstream: f64 = (0..model.actuator_count())
+                            .filter(|&b| b != a && closing_model.moves(b, id))
+                            .map(|b| (fast.actuator_positions[b] - u_ref[b]).abs())
+                            .sum();
+                        0.025f64.max(2.5e-4 / rate).min(0.1) + upstream
+                    }
+                    _ => 0.025,
+                };
+                assert!(
+                    du <= bound,
+                    "{label}: actuator {a} differs by {du} (bound {bound})"
+                );
             }
             // And nothing penetrates deeper than the tolerance.
             let deepest = fast.distances.iter().copied().fold(f64::INFINITY, f64::min);

@@ -110,7 +110,6 @@ fn the_reported_range_is_the_span_of_the_sizes_with_a_stable_gesture() {
 }
 
 #[test]
-#[ignore = "issue 8 target, open: the range the model finds today is 15-75 mm (orchard-hand experiments); no gesture is stable on the 90 mm sphere (the four-finger grasp needs 4 times thumb_mcp's stall torque)"]
 fn every_sphere_from_26_to_90_mm_is_graspable_by_at_least_one_gesture() {
     let options = RangeOptions {
         min_diameter_m: 0.026,

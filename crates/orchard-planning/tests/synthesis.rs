@@ -2,6 +2,7 @@
 //! and grasp synthesis, tests). The truths are geometric (the closed-form distances of the
 //! geometry crate, re-evaluated here at the planned configuration) and the paper's outcomes.
 
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use orchard_geometry::{object_proximity, GeometryData, GeometryModel, Segment};
 use orchard_kinematics::{forward_kinematics, KinematicsData};
 use orchard_model::builtin::orchard_hand;
@@ -60,14 +61,9 @@ fn a_two_finger_pinch_of_the_cherry_tomato_touches_both_pads_without_penetrating
     assert!(d >= -1e-4 - 1e-9, "penetration {d} m");
 }
 
-/// The issue's target pattern (fast: about 10 s in the test profile for the nine plans). Not yet
-/// met: a, b, d, f, h and i plan `stable` and g fails on geometry, but c and e end short of
-/// `stable` with the current gesture data, each with its reason (c: the squeezed grip finds no
-/// equilibrium under the weight; e: thumb_mcp would need about 4 times its stall torque;
-/// docs/gestures.md, "What the grasp synthesis finds"); kept as the open target. Run with
-/// `cargo test -p orchard-planning --test synthesis -- --ignored`.
+/// The issue's target pattern (about 10 s in the test profile for the nine plans): a-f, h and i
+/// plan `stable` and g fails on geometry (docs/gestures.md, "What the grasp synthesis finds").
 #[test]
-#[ignore = "open target of the objects/gestures issue: c and e do not plan to stable yet"]
 fn table2_pattern_eight_groups_stable_and_the_branch_fails() {
     let model = orchard_hand();
     let lib = GestureLibrary::builtin();
@@ -436,6 +432,39 @@ fn an_object_placed_into_the_open_hand_is_pushed_out_before_the_hand_closes() {
     .unwrap();
     assert_eq!(closed.cleared_m, 0.0);
     assert!(closed.failure.is_none() && closed.formation.is_none());
+}
+
+/// An object moved onto the palm rests on whatever it meets there. A fruit clear of the open
+/// hand but centred past the palm's distal edge is moved onto that edge along an oblique
+/// normal, into the middle finger's proximal phalanx (before this rule: `unreachable`, the
+/// preshape penetrating it by 1-3 mm); it is pushed back out and rests on the hand, clear of
+/// every link (recomputed from scratch) and within the touch band of the nearest.
+#[test]
+fn a_fruit_moved_onto_the_palm_edge_rests_on_the_hand_without_entering_a_finger() {
+    let (model, geometry, target, object) = closing_setup("four_finger_grasp", "ugly_orange_90");
+    let options = PlanOptions::default();
+    let r = 0.045;
+    for x in [0.014, 0.02, 0.025] {
+        for z in [-0.005, 0.0] {
+            // 1 mm below the palm surface (y_H = -12.2 mm), past its edge (x_H = 12 mm).
+            let pose = Isometry3::from_parts(
+                Translation3::new(x, -0.0122 - r - 0.001, z),
+                UnitQuaternion::identity(),
+            );
+            assert!(preshape_clearance(&target, &object, &pose) > 5e-4);
+            let closed = close_at(&model, &geometry, &target, &object, &options, &pose).unwrap();
+            assert!(
+                !matches!(closed.failure, Some(PlanStatus::Unreachable { .. })),
+                "at x {x}, z {z}: {:?}",
+                closed.failure
+            );
+            let clearance = preshape_clearance(&target, &object, &closed.hand_from_object);
+            assert!(
+                (-1e-6..=options.touch_band).contains(&clearance),
+                "at x {x}, z {z}: {clearance} m from the open hand"
+            );
+        }
+    }
 }
 
 /// A trial whose closing misses an expected contact is still analysed: `close_at` builds the
