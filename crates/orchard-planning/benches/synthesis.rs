@@ -125,7 +125,7 @@ fn candidate(bencher: Bencher, group: &str) {
 }
 
 /// `plan_grasp` of one Table 2 group, default settings.
-#[divan::bench(args = ["a", "c", "f", "h"], sample_count = 3, sample_size = 1)]
+#[divan::bench(args = ["a", "b", "c", "d", "e", "f", "g", "h", "i"], sample_count = 5, sample_size = 1)]
 fn plan_table2_group(bencher: Bencher, group: &str) {
     let s = setup(group);
     let options = PlanOptions::default();

@@ -67,6 +67,7 @@ use orchard_grasp::analysis::{
     analyze_grasp, AnalysisOptions, AnalysisParts, ContactLimits, GraspAnalysis,
 };
 use orchard_grasp::problem::{ContactHertz, GraspProblem, LoadCase};
+use orchard_grasp::quality::QualityOptions;
 use orchard_grasp::{CompliantGrip, GfoStatus, InfeasibilityReason};
 use orchard_kinematics::hand_jacobian::{hand_jacobian, HandContact};
 use orchard_kinematics::{forward_kinematics, point_jacobian_actuators, KinematicsData};
@@ -161,7 +162,12 @@ pub struct PlanOptions {
     pub held_grip: HeldGripModel,
     pub objective: PlanObjective,
     /// Settings of the final analysis (the candidates' light analysis uses the same ones with
-    /// the quality, minimum friction and linearised check left out).
+    /// the quality, minimum friction and linearised check left out, and the patch forces
+    /// settled to 0.1 %). Default: patches that follow their own force
+    /// ([`ContactLimits::FOLLOW_FORCE`]) and the quality without the L1 volume, whose full hull
+    /// of the primitive wrenches took about two thirds of the final analysis (30 of 50 ms for
+    /// the palm grasp); both epsilons come from the nearest-facet search at the same accuracy.
+    /// Set `analysis.quality.compute_volume` to have it.
     pub analysis: AnalysisOptions,
     /// Pad material name (`None`: the material library's default).
     pub pad_material: Option<String>,
@@ -187,6 +193,10 @@ impl Default for PlanOptions {
             objective: PlanObjective::DynamicMargin,
             analysis: AnalysisOptions {
                 contact_limits: ContactLimits::FOLLOW_FORCE,
+                quality: QualityOptions {
+                    compute_volume: false,
+                    ..QualityOptions::default()
+                },
                 ..AnalysisOptions::default()
             },
             pad_material: None,
@@ -443,6 +453,12 @@ struct Held {
 /// decides instead.
 const SCORE_RESOLUTION: f64 = 1e-9;
 
+/// The settling tolerance of the patch-force iteration in the candidates' light analysis
+/// (relative to the total normal force; the chosen candidate is analysed again at the plan's
+/// own tolerance, [`ContactLimits::FOLLOW_FORCE`] by default). A candidate is ranked on patches
+/// within 0.1 % of their own forces.
+const LIGHT_PATCH_TOLERANCE: f64 = 1e-3;
+
 fn better(a: &Evaluation, b: &Evaluation) -> bool {
     let (ra, rb) = (a.status.rank(), b.status.rank());
     if ra != rb {
@@ -592,6 +608,16 @@ fn context<'a>(
         rolling_factor: defaults.rolling_factor,
         light: AnalysisOptions {
             parts: AnalysisParts::FORCES_ONLY,
+            contact_limits: match options.analysis.contact_limits {
+                ContactLimits::HertzAtNormalForce {
+                    max_iterations,
+                    tolerance,
+                } => ContactLimits::HertzAtNormalForce {
+                    max_iterations,
+                    tolerance: tolerance.max(LIGHT_PATCH_TOLERANCE),
+                },
+                other => other,
+            },
             ..options.analysis
         },
         joint_stiffness: options.joint_stiffness.per_dof(model)?,

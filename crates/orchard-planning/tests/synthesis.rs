@@ -559,3 +559,29 @@ fn the_approach_cosine_is_the_contact_points_closing_direction_against_the_norma
         );
     }
 }
+
+/// A plan's final analysis leaves the L1 volume out by default (its full hull cost two thirds
+/// of that analysis); asked for, the volume comes with the full hull, and the plan is the same
+/// grasp with the same epsilon_L1 from both algorithms (nearest-facet search and full hull).
+#[test]
+fn a_plan_reports_the_volume_only_when_asked_and_its_epsilon_does_not_depend_on_it() {
+    let model = orchard_hand();
+    let lib = GestureLibrary::builtin();
+    let object = builtin_object("small_citrus_58").unwrap();
+    let fast = plan_gesture(&model, &lib, "palm_grasp", &object, &PlanOptions::default()).unwrap();
+    let mut options = PlanOptions::default();
+    options.analysis.quality.compute_volume = true;
+    let full = plan_gesture(&model, &lib, "palm_grasp", &object, &options).unwrap();
+    let q_fast = fast.analysis.as_ref().unwrap().quality.as_ref().unwrap();
+    let q_full = full.analysis.as_ref().unwrap().quality.as_ref().unwrap();
+    assert!(q_fast.volume_l1.is_none());
+    assert!(q_full.volume_l1.unwrap() > 0.0);
+    assert_eq!(fast.object_position_h, full.object_position_h);
+    assert!(q_fast.epsilon_l1 > 0.0);
+    assert!(
+        (q_fast.epsilon_l1 - q_full.epsilon_l1).abs() <= 1e-12 * q_full.epsilon_l1,
+        "{} vs {}",
+        q_fast.epsilon_l1,
+        q_full.epsilon_l1
+    );
+}
