@@ -53,21 +53,23 @@ pub fn range_experiment(
 }
 
 /// The range figure: the best gesture's dynamic margin per sphere diameter, with the paper's
-/// range and the model's marked.
+/// range and the model's marked. Margins are drawn to 1 µN: a grip whose pads rest on their
+/// friction limit has a margin of round-off size (1e-8 N), drawn at 0.
 pub fn range_chart(section: &RangeSection) -> orchard_figures::LineChart {
     let mm = 1e3;
     let s = &section.sweep;
+    let drawn = |m: f64| if m.abs() < 1e-6 { 0.0 } else { m };
     let stable: Vec<(f64, f64)> = s
         .points
         .iter()
         .filter(|p| p.graspable())
-        .filter_map(|p| p.best_margin.map(|m| (p.diameter_m * mm, m)))
+        .filter_map(|p| p.best_margin.map(|m| (p.diameter_m * mm, drawn(m))))
         .collect();
     let other: Vec<(f64, f64)> = s
         .points
         .iter()
         .filter(|p| !p.graspable())
-        .filter_map(|p| p.best_margin.map(|m| (p.diameter_m * mm, m)))
+        .filter_map(|p| p.best_margin.map(|m| (p.diameter_m * mm, drawn(m))))
         .collect();
     let mut series = vec![orchard_figures::LineSeries {
         label: "best margin, a gesture stable".into(),

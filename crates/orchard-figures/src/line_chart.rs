@@ -58,6 +58,47 @@ pub struct RefLine {
 /// Reference line colour.
 pub const REF_LINE_COLOUR: [u8; 3] = [90, 90, 90];
 
+/// A tick value with as many decimals as a fifth of the axis span needs (at least none, at
+/// most 9), so that the ticks of a narrow axis stay apart.
+fn tick_text(v: f64, span: f64) -> String {
+    let step = (span / 5.0).abs();
+    let decimals = if step > 0.0 && step.is_finite() {
+        (-step.log10().floor()).clamp(0.0, 9.0) as usize
+    } else {
+        1
+    };
+    format!("{v:.decimals$}")
+}
+
+/// Where the label of a vertical line at `px` goes: right of the line, or left of it where it
+/// would leave the plot (`right_edge`), on the first row where it keeps 6 px from the labels
+/// already `placed` (`(start, end, row)` each, px). Returns its `(start, end, row)`.
+fn label_slot(px: i32, width: i32, right_edge: i32, placed: &[(i32, i32, i32)]) -> (i32, i32, i32) {
+    let (start, end) = if px + 4 + width <= right_edge {
+        (px + 4, px + 4 + width)
+    } else {
+        (px - 4 - width, px - 4)
+    };
+    let row = (0..)
+        .find(|&r| {
+            placed
+                .iter()
+                .all(|&(s, e, pr)| pr != r || end + 6 <= s || start >= e + 6)
+        })
+        .expect("some row is free");
+    (start, end, row)
+}
+
+/// Height of one row of reference-line labels, px (font size 14).
+const LABEL_ROW_PX: i32 = 18;
+
+/// The width of a reference-line label at font size 14, px: an estimate (8 px per character,
+/// about the widest average of the sans-serif fonts plotters picks), enough to keep labels
+/// apart.
+fn label_width_px(label: &str) -> i32 {
+    8 * label.chars().count() as i32
+}
+
 struct Prepared {
     chart: LineChart,
     colours: Vec<RGBColor>,
@@ -151,10 +192,15 @@ impl Drawable for Prepared {
                     .label_style((FAMILY, 14).into_font())
                     .light_line_style(RGBColor(240, 240, 240))
                     .bold_line_style(RGBColor(215, 215, 215))
+                    .x_label_formatter(&|v| tick_text(*v, x.1 - x.0))
+                    .y_label_formatter(&|v| tick_text(*v, y.1 - y.0))
                     .draw()?;
                 let [r, g, b] = REF_LINE_COLOUR;
                 let grey = RGBColor(r, g, b);
                 let label_font = TextStyle::from((FAMILY, 14).into_font()).color(&grey);
+                // Labels of nearby lines go on separate rows, each on the first row where it
+                // clears the labels already placed (widths estimated from the font size).
+                let mut placed: Vec<(i32, i32, i32)> = Vec::new();
                 for rl in &c.x_refs {
                     chart.draw_series(std::iter::once(DashedPathElement::new(
                         vec![(rl.value, y.0), (rl.value, y.1)],
@@ -163,9 +209,13 @@ impl Drawable for Prepared {
                         grey.stroke_width(1),
                     )))?;
                     let (px, py) = chart.backend_coord(&(rl.value, y.1));
+                    let (right_edge, _) = chart.backend_coord(&(x.1, y.1));
+                    let (start, end, row) =
+                        label_slot(px, label_width_px(&rl.label), right_edge, &placed);
+                    placed.push((start, end, row));
                     root.draw(&Text::new(
                         rl.label.clone(),
-                        (px + 4, py + 4),
+                        (start, py + 4 + row * LABEL_ROW_PX),
                         label_font.pos(text_anchor::Pos::new(
                             text_anchor::HPos::Left,
                             text_anchor::VPos::Top,
@@ -232,4 +282,30 @@ pub fn render_line_chart_svg(
     options: &ChartOptions,
 ) -> Result<String, FigureError> {
     render_svg(&prepare(chart, options)?)
+}
+
+#[cfg(test)]
+mod label_tests {
+    use super::{label_slot, tick_text};
+
+    #[test]
+    fn labels_of_nearby_lines_take_separate_rows_and_an_edge_label_turns_left() {
+        let first = label_slot(100, 80, 900, &[]);
+        assert_eq!(first, (104, 184, 0));
+        // A line 20 px to the right: its label would overlap the first one's.
+        let second = label_slot(120, 80, 900, &[first]);
+        assert_eq!(second, (124, 204, 1));
+        // Far enough away it shares the first row.
+        assert_eq!(label_slot(300, 80, 900, &[first, second]).2, 0);
+        // At the right edge it goes left of its line.
+        assert_eq!(label_slot(880, 80, 900, &[]), (796, 876, 0));
+    }
+
+    #[test]
+    fn tick_text_has_the_decimals_a_fifth_of_the_span_needs() {
+        assert_eq!(tick_text(30.0, 80.0), "30");
+        assert_eq!(tick_text(0.05, 0.25), "0.05");
+        assert_eq!(tick_text(0.1, 1.0), "0.1");
+        assert_eq!(tick_text(1.5, 0.0), "1.5");
+    }
 }
