@@ -165,7 +165,7 @@ pub struct PlanOptions {
     /// the quality, minimum friction and linearised check left out, and the patch forces
     /// settled to 0.1 %). Default: patches that follow their own force
     /// ([`ContactLimits::FOLLOW_FORCE`]) and the quality without the L1 volume, whose full hull
-    /// of the primitive wrenches took about two thirds of the final analysis (30 of 50 ms for
+    /// of the primitive wrenches took about two thirds of the final analysis (35 of 50 ms for
     /// the palm grasp); both epsilons come from the nearest-facet search at the same accuracy.
     /// Set `analysis.quality.compute_volume` to have it.
     pub analysis: AnalysisOptions,
