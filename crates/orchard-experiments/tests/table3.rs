@@ -1,6 +1,6 @@
 //! Table 3 on the navel orange: the site forces account for every contact force, the paper's
-//! numbers confirm the paper's three observations, and the measured pinch forces cannot hold
-//! the 234 g orange with mu = 0.4.
+//! numbers confirm the paper's three observations, the model's enveloping grasps show the two
+//! enveloping ones, and the measured pinch forces cannot hold the 234 g orange with mu = 0.4.
 
 use orchard_experiments::table3::table3;
 use orchard_model::builtin::orchard_hand;
@@ -50,6 +50,24 @@ fn table3_reports_the_paper_numbers_confirm_its_observations_and_pinches_cannot_
     assert!(o.thumb_tip_largest_in_pinches.paper);
     assert!(o.envelope_max_above_pinch_max.paper);
     assert!(o.envelope_total_above_pinch_total.paper);
+
+    // The model's enveloping grasps hold the orange, and their forces show the paper's two
+    // enveloping observations (the pinch observation is open: neither pinch is stable on the
+    // 234 g orange, README "Where the results stand").
+    for gesture in ["three_finger_grasp", "four_finger_grasp"] {
+        let row = r.gestures.iter().find(|g| g.gesture == gesture).unwrap();
+        assert!(row.stable, "{gesture}: {:?}", row.reason);
+    }
+    assert!(
+        o.envelope_max_above_pinch_max.model,
+        "{}",
+        o.envelope_max_above_pinch_max.detail
+    );
+    assert!(
+        o.envelope_total_above_pinch_total.model,
+        "{}",
+        o.envelope_total_above_pinch_total.detail
+    );
 
     // Hand-computed from Table 3: pinches sum to 1.92 + 0.37 + 0.76 = 3.05 N and
     // 2.13 + 0.35 + 0.64 + 0.43 = 3.55 N; 0.4 times that is 1.22 N and 1.42 N, below the
