@@ -774,9 +774,29 @@ fn solve(
     };
     let merit = |grad: &DVector<f64>| grad.component_mul(&scale).norm();
 
-    // T_i B_i of one contact (at most 6 components), reused for every contact and step.
+    // Per contact, the columns of its rows of B that are not all zero (the object's six and the
+    // actuators that move its finger) and those rows restricted to them: its share of the
+    // Hessian `B_i^T T_i B_i` lives in those rows and columns only. The products over the
+    // compact blocks are the same dot products as over the full rows, so the Hessian is the
+    // same to the bit, at a fraction of the work.
+    let compact: Vec<(Vec<usize>, DMatrix<f64>)> = layout
+        .contacts
+        .iter()
+        .map(|&(off, len, _)| {
+            let rows = b.rows(off, len);
+            let cols: Vec<usize> = (0..n)
+                .filter(|&c| rows.column(c).iter().any(|&v| v != 0.0))
+                .collect();
+            let block = DMatrix::<f64>::from_fn(len, cols.len(), |r, k| rows[(r, cols[k])]);
+            (cols, block)
+        })
+        .collect();
+    // T_i B_i and B_i^T T_i B_i of one contact over its columns, reused for every contact and
+    // step.
     let max_len = layout.contacts.iter().map(|c| c.1).max().unwrap_or(0);
-    let mut tb = DMatrix::zeros(max_len, n);
+    let max_cols = compact.iter().map(|(c, _)| c.len()).max().unwrap_or(0);
+    let mut tb = DMatrix::<f64>::zeros(max_len, max_cols);
+    let mut hb = DMatrix::<f64>::zeros(max_cols, max_cols);
     let mut iterations = 0;
     let mut converged = false;
     let mut settled;
@@ -840,13 +860,19 @@ fn solve(
                     history.push(phi);
                     iterations += 1;
                     // H = B^T K_t B, contact by contact (K_t is block diagonal).
-                    let mut h = DMatrix::zeros(n, n);
-                    for &(off, len, _) in &layout.contacts {
-                        let bi = b.rows(off, len);
+                    let mut h = DMatrix::<f64>::zeros(n, n);
+                    for (&(off, len, _), (cols, bi)) in layout.contacts.iter().zip(&compact) {
+                        let nc = cols.len();
                         let ti = tangent.view((off, off), (len, len));
-                        let mut tbi = tb.rows_mut(0, len);
-                        tbi.gemm(1.0, &ti, &bi, 0.0);
-                        h.gemm_tr(1.0, &bi, &tbi, 1.0);
+                        let mut tbi = tb.view_mut((0, 0), (len, nc));
+                        tbi.gemm(1.0, &ti, bi, 0.0);
+                        let mut hbi = hb.view_mut((0, 0), (nc, nc));
+                        hbi.gemm_tr(1.0, bi, &tbi, 0.0);
+                        for (q, &c) in cols.iter().enumerate() {
+                            for (p, &r) in cols.iter().enumerate() {
+                                h[(r, c)] += hbi[(p, q)];
+                            }
+                        }
                     }
                     for a in 0..n_act {
                         h[(6 + a, 6 + a)] += ku[a];
