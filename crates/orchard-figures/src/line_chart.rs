@@ -201,6 +201,7 @@ impl Drawable for Prepared {
                 // Labels of nearby lines go on separate rows, each on the first row where it
                 // clears the labels already placed (widths estimated from the font size).
                 let mut placed: Vec<(i32, i32, i32)> = Vec::new();
+                let (right_edge, _) = chart.backend_coord(&(x.1, y.1));
                 for rl in &c.x_refs {
                     chart.draw_series(std::iter::once(DashedPathElement::new(
                         vec![(rl.value, y.0), (rl.value, y.1)],
@@ -209,7 +210,6 @@ impl Drawable for Prepared {
                         grey.stroke_width(1),
                     )))?;
                     let (px, py) = chart.backend_coord(&(rl.value, y.1));
-                    let (right_edge, _) = chart.backend_coord(&(x.1, y.1));
                     let (start, end, row) =
                         label_slot(px, label_width_px(&rl.label), right_edge, &placed);
                     placed.push((start, end, row));

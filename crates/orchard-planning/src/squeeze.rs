@@ -228,6 +228,7 @@ pub fn hold_cases(
     options: &SqueezeOptions,
 ) -> Result<Vec<CompliantGrip>, PlanningError> {
     let base = problem.external_wrench().unwrap_or_else(Vector6::zeros);
+    let history = weight.history();
     problem
         .load_cases()
         .iter()
@@ -242,12 +243,7 @@ pub fn hold_cases(
             for k in 0..6 {
                 c.extra_wrench[k] += extra[k];
             }
-            Ok(compliant_grip_after(
-                problem,
-                &c,
-                &options.grip,
-                &weight.history(),
-            )?)
+            Ok(compliant_grip_after(problem, &c, &options.grip, &history)?)
         })
         .collect()
 }

@@ -12,10 +12,14 @@ use orchard_planning::gesture_plan::{plan_gesture, plan_table2};
 use orchard_planning::plan::{close_at, GraspPlan, JointStiffness, PlanOptions, PlanStatus};
 
 fn plan(gesture: &str, object: &str) -> GraspPlan {
+    plan_with(gesture, object, &PlanOptions::default())
+}
+
+fn plan_with(gesture: &str, object: &str, options: &PlanOptions) -> GraspPlan {
     let model = orchard_hand();
     let lib = GestureLibrary::builtin();
     let object = builtin_object(object).unwrap();
-    plan_gesture(&model, &lib, gesture, &object, &PlanOptions::default()).unwrap()
+    plan_gesture(&model, &lib, gesture, &object, options).unwrap()
 }
 
 /// The deepest penetration of any hand object into the object at the plan's configuration,
@@ -443,7 +447,9 @@ fn an_object_placed_into_the_open_hand_is_pushed_out_before_the_hand_closes() {
 fn a_fruit_moved_onto_the_palm_edge_rests_on_the_hand_without_entering_a_finger() {
     let (model, geometry, target, object) = closing_setup("four_finger_grasp", "ugly_orange_90");
     let options = PlanOptions::default();
-    let r = 0.045;
+    let Some(&orchard_object::Shape::Sphere { radius: r }) = object.shape() else {
+        panic!("the 90 mm orange is a sphere");
+    };
     for x in [0.014, 0.02, 0.025] {
         for z in [-0.005, 0.0] {
             // 1 mm below the palm surface (y_H = -12.2 mm), past its edge (x_H = 12 mm).
@@ -565,13 +571,10 @@ fn the_approach_cosine_is_the_contact_points_closing_direction_against_the_norma
 /// grasp with the same epsilon_L1 from both algorithms (nearest-facet search and full hull).
 #[test]
 fn a_plan_reports_the_volume_only_when_asked_and_its_epsilon_does_not_depend_on_it() {
-    let model = orchard_hand();
-    let lib = GestureLibrary::builtin();
-    let object = builtin_object("small_citrus_58").unwrap();
-    let fast = plan_gesture(&model, &lib, "palm_grasp", &object, &PlanOptions::default()).unwrap();
+    let fast = plan("palm_grasp", "small_citrus_58");
     let mut options = PlanOptions::default();
     options.analysis.quality.compute_volume = true;
-    let full = plan_gesture(&model, &lib, "palm_grasp", &object, &options).unwrap();
+    let full = plan_with("palm_grasp", "small_citrus_58", &options);
     let q_fast = fast.analysis.as_ref().unwrap().quality.as_ref().unwrap();
     let q_full = full.analysis.as_ref().unwrap().quality.as_ref().unwrap();
     assert!(q_fast.volume_l1.is_none());
